@@ -1,0 +1,118 @@
+"""Argument checks shared by the physics functions.
+
+Every public function checks its inputs with these helpers so that a user mistake is a
+``ValueError`` that names the argument, the value found and the allowed range -- never a NaN
+or a silently wrong number further down.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["as_array", "as_scalar", "per_course", "require_increasing"]
+
+
+def _describe(values: np.ndarray) -> str:
+    if values.size == 1:
+        return repr(float(values.reshape(-1)[0]))
+    return f"[{values.min():g} .. {values.max():g}]"
+
+
+def as_array(
+    name: str,
+    value,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    unit: str = "",
+    ndim: int | None = 1,
+    min_size: int = 0,
+) -> np.ndarray:
+    """Return ``value`` as a float array after checking it is finite and inside [lo, hi].
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, the offending value and the allowed range.
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numeric, got {value!r}") from None
+    if ndim is not None and arr.ndim != ndim:
+        if ndim == 1 and arr.ndim == 0:
+            arr = arr.reshape(1)
+        else:
+            raise ValueError(f"{name} must be a {ndim}-D array, got shape {arr.shape}")
+    if arr.size < min_size:
+        raise ValueError(f"{name} needs at least {min_size} values, got {arr.size}")
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        i = int(np.flatnonzero(bad.reshape(-1))[0])
+        raise ValueError(f"{name} must be finite; element {i} is {arr.reshape(-1)[i]!r}")
+    u = f" {unit}" if unit else ""
+    if lo is not None:
+        below = arr <= lo if lo_open else arr < lo
+        if below.any():
+            i = int(np.flatnonzero(below.reshape(-1))[0])
+            rng = _range(lo, hi, lo_open, hi_open)
+            raise ValueError(
+                f"{name} must be in {rng}{u}; element {i} is {arr.reshape(-1)[i]!r}"
+                if arr.size > 1
+                else f"{name} must be in {rng}{u}, got {arr.reshape(-1)[0]!r}"
+            )
+    if hi is not None:
+        above = arr >= hi if hi_open else arr > hi
+        if above.any():
+            i = int(np.flatnonzero(above.reshape(-1))[0])
+            rng = _range(lo, hi, lo_open, hi_open)
+            raise ValueError(
+                f"{name} must be in {rng}{u}; element {i} is {arr.reshape(-1)[i]!r}"
+                if arr.size > 1
+                else f"{name} must be in {rng}{u}, got {arr.reshape(-1)[0]!r}"
+            )
+    return arr
+
+
+def _range(lo, hi, lo_open, hi_open) -> str:
+    left = "(" if lo_open or lo is None else "["
+    right = ")" if hi_open or hi is None else "]"
+    a = "-inf" if lo is None else f"{lo:g}"
+    b = "inf" if hi is None else f"{hi:g}"
+    return f"{left}{a}, {b}{right}"
+
+
+def as_scalar(name: str, value, **kwargs) -> float:
+    """Return ``value`` as a float after the checks of :func:`as_array`."""
+    arr = as_array(name, value, ndim=None, **kwargs)
+    if arr.size != 1:
+        raise ValueError(f"{name} must be a single number, got shape {arr.shape}")
+    return float(arr.reshape(-1)[0])
+
+
+def per_course(name: str, value, n_courses: int, **kwargs) -> np.ndarray:
+    """Broadcast a scalar or check an array to one value per course (between two stations)."""
+    arr = as_array(name, value, ndim=None, **kwargs)
+    if arr.ndim == 0 or arr.size == 1:
+        return np.full(n_courses, float(arr.reshape(-1)[0]))
+    if arr.ndim != 1 or arr.size != n_courses:
+        raise ValueError(
+            f"{name} must be a scalar or have one value per course ({n_courses}), "
+            f"got shape {arr.shape}"
+        )
+    return arr
+
+
+def require_increasing(name: str, values: np.ndarray, *, strict: bool = True) -> None:
+    """Check that a depth array increases from station to station."""
+    step = np.diff(values)
+    bad = step <= 0 if strict else step < 0
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        word = "strictly increasing" if strict else "non-decreasing"
+        raise ValueError(
+            f"{name} must be {word}; element {i + 1} ({values[i + 1]!r}) does not exceed "
+            f"element {i} ({values[i]!r})"
+        )

@@ -1,0 +1,41 @@
+"""Drill-string mechanics: torque & drag (seed 3.1), buckling (seed 3.2), hoisting lines."""
+
+from drillsim.mechanics.buckling import (
+    HELICAL_FACTOR,
+    helical_buckling_load,
+    sinusoidal_buckling_load,
+    vertical_buckling_loads,
+)
+from drillsim.mechanics.sheaves import (
+    deadline_hookload,
+    fast_line_tension,
+    hoisting_efficiency,
+    hook_load_from_deadline,
+)
+from drillsim.mechanics.string_loads import (
+    BucklingResult,
+    CalibrationResult,
+    StringGeometry,
+    StringModel,
+    vertical_survey,
+)
+from drillsim.mechanics.torque_drag import MODES, TorqueDragResult, torque_drag
+
+__all__ = [
+    "HELICAL_FACTOR",
+    "MODES",
+    "BucklingResult",
+    "CalibrationResult",
+    "StringGeometry",
+    "StringModel",
+    "TorqueDragResult",
+    "deadline_hookload",
+    "fast_line_tension",
+    "helical_buckling_load",
+    "hoisting_efficiency",
+    "hook_load_from_deadline",
+    "sinusoidal_buckling_load",
+    "torque_drag",
+    "vertical_buckling_loads",
+    "vertical_survey",
+]

@@ -1,0 +1,340 @@
+"""The one units layer of drillsim: oilfield and metric quantities in, SI out, and back.
+
+Everything inside drillsim is SI, with the two conventions every drilling tool shares:
+survey angles in degrees and rotary speed in rev/min (see ``docs/nomenclature.md``).
+Quantities written by people -- ``"12.25 in"``, ``"10.5 ppg"``, ``"650 gpm"``,
+``"25 klbf"``, ``"15 kft.lbf"`` -- are converted here and only here, at the edges
+(scenario files, CLI, readers, writers, display).
+
+The conversions are those of pint's registry (NIST SP 811 definitions); this module adds the
+drilling units pint lacks (``ppg``, ``sg``, ``gpm``, ``bpm``, ``deg/30m`` and ``deg/100ft``),
+accepts the drilling habit of writing products with a dot (``kft.lbf``, ``N.m``), and checks
+that a quantity has the dimension its use calls for.
+
+Examples
+--------
+>>> round(parse_quantity("12.25 in", "length"), 6)
+0.31115
+>>> round(parse_quantity("10.5 ppg", "density"), 2)
+1258.17
+>>> round(from_si(1258.17, "density", "sg"), 4)
+1.2582
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import lru_cache
+from numbers import Real
+
+import numpy as np
+import pint
+
+__all__ = [
+    "KINDS",
+    "SYSTEMS",
+    "UnitError",
+    "convert",
+    "from_si",
+    "parse_quantity",
+    "registry",
+    "to_si",
+    "unit_for",
+]
+
+
+class UnitError(ValueError):
+    """A unit is unknown or has the wrong dimension for the quantity it is used for."""
+
+
+def _build_registry() -> pint.UnitRegistry:
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    # Specific gravity relative to fresh water at 4 degC (API RP 13D uses 1 sg = 1000 kg/m3;
+    # the 0.03 % difference to water at 60 degF is below any mud balance's resolution).
+    ureg.define("sg = 1000 * kilogram / meter ** 3 = SG")
+    # Pounds per US gallon, the field unit of mud density.
+    ureg.define("ppg = pound / gallon = lbm_per_gal")
+    # Pound-mass per cubic foot is built by pint (lb/ft**3); US gallons and barrels per minute.
+    ureg.define("gpm = gallon / minute")
+    ureg.define("bpm = oil_barrel / minute")
+    # Dogleg severity in the two customary normalisations.
+    ureg.define("deg_per_30m = degree / (30 * meter)")
+    ureg.define("deg_per_100ft = degree / (100 * foot)")
+    # Fann-viscometer stress unit of yield points and gel strengths.
+    ureg.define("lbf_per_100ft2 = pound_force / (100 * foot ** 2)")
+    return ureg
+
+
+registry = _build_registry()
+
+#: The unit drillsim uses inside and at its public API for each kind of quantity.
+KINDS: dict[str, str] = {
+    "length": "m",
+    "diameter": "m",
+    "mass": "kg",
+    "time": "s",
+    "velocity": "m/s",
+    "rop": "m/s",
+    "acceleration": "m/s**2",
+    "angle": "deg",
+    "dls": "deg_per_30m",
+    "rotary_speed": "rpm",
+    "force": "N",
+    "linear_weight": "N/m",
+    "torque": "N*m",
+    "pressure": "Pa",
+    "stress": "Pa",
+    "density": "kg/m**3",
+    "flow_rate": "m**3/s",
+    "volume": "m**3",
+    "viscosity": "Pa*s",
+    "power": "W",
+    "energy": "J",
+    "temperature": "K",
+    "area": "m**2",
+    "moment_of_inertia": "m**4",
+    "mass_moment_of_inertia": "kg*m**2",
+    "stiffness_torsional": "N*m/rad",
+    "dimensionless": "",
+}
+
+#: Display units of the three unit systems drillsim speaks at its edges.
+SYSTEMS: dict[str, dict[str, str]] = {
+    "si": dict(KINDS),
+    "field": {
+        **KINDS,
+        "length": "ft",
+        "diameter": "in",
+        "velocity": "ft/min",
+        "rop": "ft/h",
+        "dls": "deg_per_100ft",
+        "force": "klbf",
+        "linear_weight": "lbf/ft",
+        "torque": "kft*lbf",
+        "pressure": "psi",
+        "stress": "psi",
+        "density": "ppg",
+        "flow_rate": "gpm",
+        "volume": "oil_barrel",
+        "viscosity": "cP",
+        "power": "hp",
+        "temperature": "degF",
+    },
+    "metric": {
+        **KINDS,
+        "diameter": "mm",
+        "velocity": "m/min",
+        "rop": "m/h",
+        "force": "kN",
+        "linear_weight": "kg/m",
+        "torque": "kN*m",
+        "pressure": "bar",
+        "stress": "MPa",
+        "density": "sg",
+        "flow_rate": "L/min",
+        "viscosity": "cP",
+        "power": "kW",
+        "temperature": "degC",
+    },
+}
+
+# Text aliases people write that pint does not parse on its own.
+_ALIASES = {
+    "deg/30m": "deg_per_30m",
+    "deg/30 m": "deg_per_30m",
+    "°/30m": "deg_per_30m",
+    "deg/100ft": "deg_per_100ft",
+    "deg/100 ft": "deg_per_100ft",
+    "°/100ft": "deg_per_100ft",
+    "rev/min": "rpm",
+    # WITSML "c/s" is cycles (revolutions) per second; pint's Hz would be rad/s here.
+    "c/s": "revolution/second",
+    "m3": "m**3",
+    "m3/s": "m**3/s",
+    "m3/min": "m**3/min",
+    "m3/h": "m**3/h",
+    "kg/m3": "kg/m**3",
+    "g/cm3": "g/cm**3",
+    "lb/ft3": "lb/ft**3",
+    "bbl": "oil_barrel",
+    "bbl/min": "oil_barrel/minute",
+    "lbf/100ft2": "lbf_per_100ft2",
+    "lbf/100 ft2": "lbf_per_100ft2",
+    "lbf/100ft^2": "lbf_per_100ft2",
+    # WITSML 1.4.1.1 unit symbols.
+    "dega": "degree",
+    "dega/30m": "deg_per_30m",
+    "dega/100ft": "deg_per_100ft",
+    "unitless": "",
+    "euc": "",
+}
+
+# A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.
+_DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
+_NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def _normalise_unit(unit: str) -> str:
+    text = unit.strip()
+    alias = _ALIASES.get(text) if text in _ALIASES else _ALIASES.get(text.lower())
+    if alias is not None:
+        return alias
+    return _DOT_PRODUCT.sub("*", text).replace("^", "**")
+
+
+@lru_cache(maxsize=512)
+def _unit(unit: str) -> pint.Unit:
+    text = _normalise_unit(unit)
+    if text == "":
+        return registry.dimensionless
+    try:
+        return registry.parse_units(text)
+    except (pint.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AttributeError) as exc:
+        raise UnitError(f"unknown unit {unit!r}") from exc
+    except Exception as exc:  # pint raises several parser errors for malformed text
+        raise UnitError(f"cannot read unit {unit!r}: {exc}") from exc
+
+
+def _check_kind(kind: str) -> str:
+    if kind not in KINDS:
+        raise UnitError(f"unknown quantity kind {kind!r}; known kinds: {', '.join(sorted(KINDS))}")
+    return KINDS[kind]
+
+
+@lru_cache(maxsize=1024)
+def _factor(from_unit: str, to_unit: str) -> tuple[float, float]:
+    """Return (scale, offset) so that ``to = scale * from + offset``."""
+    src, dst = _unit(from_unit), _unit(to_unit)
+    if src.dimensionality != dst.dimensionality:
+        raise UnitError(
+            f"cannot convert {from_unit!r} ({src.dimensionality}) to {to_unit!r} "
+            f"({dst.dimensionality}): dimensions differ"
+        )
+    zero = registry.Quantity(0.0, src).to(dst).magnitude
+    one = registry.Quantity(1.0, src).to(dst).magnitude
+    return one - zero, zero
+
+
+def convert(value, from_unit: str, to_unit: str):
+    """Convert a number or array from one unit to another.
+
+    Parameters
+    ----------
+    value : float or array_like
+        Magnitude in ``from_unit``.
+    from_unit, to_unit : str
+        Unit names as pint reads them, plus the drilling aliases (``ppg``, ``sg``, ``gpm``,
+        ``klbf``, ``kft.lbf``, ``deg/30m``, ``deg/100ft`` ...).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Magnitude in ``to_unit``.
+
+    Raises
+    ------
+    UnitError
+        If either unit is unknown or their dimensions differ.
+
+    Examples
+    --------
+    >>> round(convert(650, "gpm", "L/min"), 1)
+    2460.5
+    """
+    scale, offset = _factor(from_unit, to_unit)
+    if isinstance(value, Real):
+        return float(value) * scale + offset
+    return np.asarray(value, dtype=float) * scale + offset
+
+
+def to_si(value, unit: str, kind: str):
+    """Convert a magnitude given in ``unit`` to drillsim's internal unit for ``kind``.
+
+    Parameters
+    ----------
+    value : float or array_like
+        Magnitude in ``unit``.
+    unit : str
+        The unit of ``value``.
+    kind : str
+        The kind of quantity (a key of :data:`KINDS`), which fixes the internal unit and the
+        dimension ``unit`` must have.
+
+    Examples
+    --------
+    >>> round(to_si(25, "klbf", "force"), 1)
+    111205.5
+    """
+    target = _check_kind(kind)
+    try:
+        return convert(value, unit, target)
+    except UnitError as exc:
+        raise UnitError(f"{kind}: {exc}") from None
+
+
+def from_si(value, kind: str, unit: str):
+    """Convert a magnitude in drillsim's internal unit for ``kind`` to ``unit``.
+
+    Examples
+    --------
+    >>> round(from_si(20337.0, "torque", "kft.lbf"), 3)
+    15.0
+    """
+    source = _check_kind(kind)
+    try:
+        return convert(value, source, unit)
+    except UnitError as exc:
+        raise UnitError(f"{kind}: {exc}") from None
+
+
+def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
+    """Read a quantity written by a person and return it in drillsim's internal unit.
+
+    Parameters
+    ----------
+    text : str or float
+        ``"12.25 in"``, ``"10.5 ppg"``, ``"15 kft.lbf"`` ... A bare number is taken in
+        ``default_unit`` if given, otherwise in the internal unit of ``kind``.
+    kind : str
+        The kind of quantity (a key of :data:`KINDS`).
+    default_unit : str, optional
+        Unit of a bare number.
+
+    Returns
+    -------
+    float
+        The magnitude in the internal unit of ``kind`` (``KINDS[kind]``).
+
+    Raises
+    ------
+    UnitError
+        If the text is not a number with a unit, the unit is unknown, or its dimension does not
+        fit ``kind``.
+    """
+    target = _check_kind(kind)
+    if isinstance(text, bool):
+        raise UnitError(f"{kind}: expected a number with a unit, got {text!r}")
+    if isinstance(text, Real):
+        value = float(text)
+        unit = default_unit if default_unit is not None else target
+    else:
+        match = _NUMBER_UNIT.match(str(text))
+        if match is None:
+            raise UnitError(f"{kind}: cannot read {text!r} as a number followed by a unit")
+        value = float(match.group(1))
+        unit = match.group(2) or (default_unit if default_unit is not None else target)
+    if not math.isfinite(value):
+        raise UnitError(f"{kind}: {text!r} is not a finite number")
+    try:
+        return float(convert(value, unit, target))
+    except UnitError as exc:
+        raise UnitError(f"{kind} {text!r}: {exc}") from None
+
+
+def unit_for(kind: str, system: str = "si") -> str:
+    """The display unit of ``kind`` in a unit system (``"si"``, ``"field"`` or ``"metric"``)."""
+    _check_kind(kind)
+    if system not in SYSTEMS:
+        raise UnitError(f"unknown unit system {system!r}; use one of {', '.join(SYSTEMS)}")
+    return SYSTEMS[system][kind]
