@@ -19,7 +19,12 @@ from drillsim.mechanics.string_loads import (
     StringModel,
     vertical_survey,
 )
-from drillsim.mechanics.torque_drag import MODES, TorqueDragResult, torque_drag
+from drillsim.mechanics.torque_drag import (
+    MODES,
+    TorqueDragResult,
+    torque_drag,
+    torque_drag_modes,
+)
 
 __all__ = [
     "HELICAL_FACTOR",
@@ -36,6 +41,7 @@ __all__ = [
     "hook_load_from_deadline",
     "sinusoidal_buckling_load",
     "torque_drag",
+    "torque_drag_modes",
     "vertical_buckling_loads",
     "vertical_survey",
 ]

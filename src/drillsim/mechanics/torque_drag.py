@@ -41,6 +41,7 @@ __all__ = [
     "TorqueDragResult",
     "course_geometry",
     "torque_drag",
+    "torque_drag_modes",
     "torque_drag_reference",
 ]
 
@@ -135,10 +136,39 @@ def course_geometry(inc, azi):
     return (a * a).sum(1), (a * g).sum(1), (g * g).sum(1), cos_m
 
 
-@numba.njit(cache=True, nogil=True)
-def _td_kernel(ds, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _geometry_kernel(inc, azi):  # pragma: no cover - compiled twin of course_geometry
+    nc = inc.shape[0] - 1
+    aa = np.empty(nc)
+    ag = np.empty(nc)
+    gg = np.empty(nc)
+    cz = np.empty(nc)
+    d = math.pi / 180.0
+    s = math.sin(inc[0] * d)
+    ux, uy, uz = s * math.cos(azi[0] * d), s * math.sin(azi[0] * d), math.cos(inc[0] * d)
+    for k in range(nc):
+        s = math.sin(inc[k + 1] * d)
+        lx = s * math.cos(azi[k + 1] * d)
+        ly = s * math.sin(azi[k + 1] * d)
+        lz = math.cos(inc[k + 1] * d)
+        ax, ay, az = lx - ux, ly - uy, lz - uz
+        mx, my, mz = lx + ux, ly + uy, lz + uz
+        nm = math.sqrt(mx * mx + my * my + mz * mz)
+        if nm > 0.0:
+            mx, my, mz = mx / nm, my / nm, mz / nm
+        gx, gy, gz = -mz * mx, -mz * my, 1.0 - mz * mz  # e_z - (e_z . t_m) t_m
+        aa[k] = ax * ax + ay * ay + az * az
+        ag[k] = ax * gx + ay * gy + az * gz
+        gg[k] = gx * gx + gy * gy + gz * gz
+        cz[k] = mz
+        ux, uy, uz = lx, ly, lz
+    return aa, ag, gg, cz
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _td_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
     # pragma: no cover - compiled; torque_drag_reference is the readable twin
-    nc = ds.shape[0]
+    nc = md.shape[0] - 1
     tension = np.empty(nc + 1)
     torque = np.empty(nc + 1)
     normal = np.empty(nc)
@@ -147,7 +177,7 @@ def _td_kernel(ds, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_b
     f = f_bit
     m = m_bit
     for k in range(nc - 1, -1, -1):
-        wk = w[k] * ds[k]
+        wk = w[k] * (md[k + 1] - md[k])
         q = f * f * aa[k] + 2.0 * f * wk * ag[k] + wk * wk * gg[k]
         fn = corr * math.sqrt(q if q > 0.0 else 0.0)
         normal[k] = fn
@@ -159,8 +189,14 @@ def _td_kernel(ds, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_b
     return tension, torque, normal
 
 
-def torque_drag_reference(ds, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
-    """Plain-Python twin of the compiled recursion (same arguments, same results)."""
+def torque_drag_reference(md, inc, azi, w, mu, r, corr, sign, rotating, f_bit, m_bit):
+    """Plain numpy/Python twin of the compiled kernel (same arguments, same results).
+
+    Geometry from :func:`course_geometry`, then the bottom-up recursion of the module
+    docstring; returns ``(tension, torque, normal_force)``.
+    """
+    aa, ag, gg, cos_m = course_geometry(inc, azi)
+    ds = np.diff(md)
     nc = len(ds)
     tension = np.empty(nc + 1)
     torque = np.empty(nc + 1)
@@ -237,8 +273,43 @@ def torque_drag(
     >>> round(r.hookload)
     250000
     """
-    if mode not in MODES:
-        raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
+    return torque_drag_modes(
+        md,
+        inc,
+        azi,
+        buoyed_weight,
+        radius,
+        friction,
+        (mode,),
+        bit_force,
+        bit_torque,
+        correction=correction,
+    )[mode]
+
+
+def torque_drag_modes(
+    md,
+    inc,
+    azi,
+    buoyed_weight,
+    radius,
+    friction,
+    modes=("pickup", "slackoff", "rotating"),
+    bit_force: float = 0.0,
+    bit_torque: float = 0.0,
+    *,
+    correction: float = 1.0,
+) -> dict[str, TorqueDragResult]:
+    """:func:`torque_drag` for several modes at once, the well geometry computed once.
+
+    Same parameters and units as :func:`torque_drag`, with ``modes`` a sequence of mode
+    names; returns ``{mode: TorqueDragResult}``. Broomstick plots and the rig-site check of
+    pick-up, slack-off and rotating weights call this.
+    """
+    modes = tuple(modes)
+    for mode in modes:
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
     md, inc, azi = _check_stations(md, inc, azi)
     if md.size < 2:
         raise ValueError("md needs at least two stations (the surface and the bit)")
@@ -249,9 +320,14 @@ def torque_drag(
     f_bit = -as_scalar("bit_force", bit_force, unit="N")
     m_bit = as_scalar("bit_torque", bit_torque, unit="N.m")
     corr = as_scalar("correction", correction, lo=0.0, hi=2.0, lo_open=True)
-    sign, rotating = MODES[mode]
-    aa, ag, gg, cos_m = course_geometry(inc, azi)
-    tension, torque, normal = _td_kernel(
-        np.diff(md), aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit
-    )
-    return TorqueDragResult(md, tension, torque, normal, float(tension[0]), float(torque[0]), mode)
+    aa, ag, gg, cos_m = _geometry_kernel(inc, azi)
+    out = {}
+    for mode in modes:
+        sign, rotating = MODES[mode]
+        tension, torque, normal = _td_kernel(
+            md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit
+        )
+        out[mode] = TorqueDragResult(
+            md, tension, torque, normal, float(tension[0]), float(torque[0]), mode
+        )
+    return out

@@ -39,8 +39,6 @@ __all__ = [
 _DEG = math.pi / 180.0
 #: Below this dogleg [rad] the ratio factor is taken from its series (error < 1e-17).
 _RF_SERIES_BELOW = 1e-4
-#: A dogleg this close to 180 deg [rad] has no defined plane: the arc is undefined.
-_MAX_DOGLEG = math.pi - 1e-6
 
 
 def tangent(inc, azi) -> np.ndarray:
@@ -108,47 +106,68 @@ def minimum_curvature_reference(md, inc, azi):
     return half * s[:, 2], half * s[:, 0], half * s[:, 1], beta
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - compiled
+    """One pass: input checks, positions, DLS [deg/30 m] and wrapped azimuth.
+
+    ``status`` is 0 when all is well, 1 when an input is out of range (the caller then runs
+    the detailed numpy checks for the message), ``k + 2`` when stations k-1 and k point in
+    opposite directions. With ``x = tan(beta/2) = |t2 - t1| / |t2 + t1|`` and
+    ``|t2 - t1|^2 + |t2 + t1|^2 = 4`` the ratio factor is ``RF = x / atan(x)``; below
+    x = 1e-2 its series in x^2 is exact to rounding (next term x^10 / 11 < 1e-20), which
+    spares the atan of every nearly straight course.
+    """
     n = md.shape[0]
     tvd = np.empty(n)
     north = np.empty(n)
     east = np.empty(n)
-    beta = np.empty(n)
+    dls = np.empty(n)
+    azw = np.empty(n)
+    status = 0
+    d = math.pi / 180.0
+    for k in range(n):
+        if not (0.0 <= inc[k] <= 180.0) or not math.isfinite(md[k]) or not math.isfinite(azi[k]):
+            return tvd, north, east, dls, azw, 1
+        if k > 0 and not md[k] > md[k - 1]:
+            return tvd, north, east, dls, azw, 1
     tvd[0] = tvd0
     north[0] = north0
     east[0] = east0
-    beta[0] = 0.0
-    d = math.pi / 180.0
+    dls[0] = 0.0
+    a0 = azi[0]
+    azw[0] = a0 if 0.0 <= a0 < 360.0 else a0 % 360.0
     si = math.sin(inc[0] * d)
-    ax, ay, az = si * math.cos(azi[0] * d), si * math.sin(azi[0] * d), math.cos(inc[0] * d)
-    bad = -1
+    ax, ay, az = si * math.cos(a0 * d), si * math.sin(a0 * d), math.cos(inc[0] * d)
     for k in range(1, n):
+        ak = azi[k]
+        azw[k] = ak if 0.0 <= ak < 360.0 else ak % 360.0
         si = math.sin(inc[k] * d)
-        bx = si * math.cos(azi[k] * d)
-        by = si * math.sin(azi[k] * d)
+        bx = si * math.cos(ak * d)
+        by = si * math.sin(ak * d)
         bz = math.cos(inc[k] * d)
         dx, dy, dz = bx - ax, by - ay, bz - az
-        sx, sy, sz = bx + ax, by + ay, bz + az
-        nd = math.sqrt(dx * dx + dy * dy + dz * dz)
-        ns = math.sqrt(sx * sx + sy * sy + sz * sz)
-        b = 2.0 * math.atan2(nd, ns)
-        if b < 1e-4:
-            b2 = b * b
-            rf = 1.0 + b2 / 12.0 + b2 * b2 / 120.0
-        elif b > math.pi - 1e-6:
-            if bad < 0:
-                bad = k
-            rf = 1.0
+        nd2 = dx * dx + dy * dy + dz * dz
+        ns2 = 4.0 - nd2
+        if ns2 < 1e-12:
+            return tvd, north, east, dls, azw, k + 2
+        x2 = nd2 / ns2
+        if x2 < 1e-4:
+            # atan(x)/x = 1 - x^2/3 + x^4/5 - x^6/7 + x^8/9
+            ratio = 1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0 + x2 / 9.0)))
+            rf = 1.0 / ratio
+            beta = 2.0 * math.sqrt(x2) * ratio
         else:
-            rf = (nd / ns) / (0.5 * b)
-        h = 0.5 * (md[k] - md[k - 1]) * rf
-        tvd[k] = tvd[k - 1] + h * sz
-        north[k] = north[k - 1] + h * sx
-        east[k] = east[k - 1] + h * sy
-        beta[k] = b
+            x = math.sqrt(x2)
+            beta = 2.0 * math.atan(x)
+            rf = 2.0 * x / beta
+        ds = md[k] - md[k - 1]
+        h = 0.5 * ds * rf
+        tvd[k] = tvd[k - 1] + h * (bz + az)
+        north[k] = north[k - 1] + h * (bx + ax)
+        east[k] = east[k - 1] + h * (by + ay)
+        dls[k] = beta / d / ds * 30.0
         ax, ay, az = bx, by, bz
-    return tvd, north, east, beta, bad
+    return tvd, north, east, dls, azw, status
 
 
 @dataclass(frozen=True, eq=False)
@@ -389,16 +408,21 @@ def minimum_curvature(
     >>> round(float(s.tvd[-1]), 6), round(float(s.north[-1]), 6), round(float(s.dls[-1]), 4)
     (100.0, 100.0, 17.1887)
     """
-    md, inc, azi = _check_stations(md, inc, azi)
+    md = np.ascontiguousarray(md, dtype=float)
+    inc = np.ascontiguousarray(inc, dtype=float)
+    azi = np.ascontiguousarray(azi, dtype=float)
+    if md.ndim != 1 or md.shape != inc.shape or md.shape != azi.shape or md.size == 0:
+        _check_stations(md, inc, azi)  # raises with the reason
     tvd0 = as_scalar("tvd0", tvd0, unit="m")
     north0 = as_scalar("north0", north0, unit="m")
     east0 = as_scalar("east0", east0, unit="m")
-    tvd, north, east, beta, bad = _mincurve_kernel(md, inc, azi, tvd0, north0, east0)
-    if bad >= 0:
+    tvd, north, east, dls, azi, status = _mincurve_kernel(md, inc, azi, tvd0, north0, east0)
+    if status == 1:
+        _check_stations(md, inc, azi)  # raises with the argument, value and range
+    if status >= 2:
+        k = status - 2
         raise ValueError(
-            f"inc/azi: stations {bad - 1} and {bad} point in opposite directions (dogleg "
+            f"inc/azi: stations {k - 1} and {k} point in opposite directions (dogleg "
             "180 deg); no circular arc joins them"
         )
-    dls = np.zeros_like(md)
-    dls[1:] = np.degrees(beta[1:]) / np.diff(md) * 30.0
     return Survey(md, inc, azi, tvd, north, east, dls, name=name)
