@@ -168,7 +168,7 @@ def survey(
             else read_survey_csv(path, md_unit=md_unit)
         )
     except ValueError as exc:
-        console.print(f"[red]error:[/red] {exc}")
+        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
         raise typer.Exit(2) from None
     t = Table(title=sv.name)
     for c, k in (
@@ -209,7 +209,7 @@ def convert(
         value, unit = units._NUMBER_UNIT.match(quantity).groups()
         out = units.convert(float(value), unit, to)
     except (AttributeError, units.UnitError) as exc:
-        console.print(f"[red]error:[/red] {exc}")
+        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
         raise typer.Exit(2) from None
     console.print(f"{quantity} = {out:.6g} {to}")
 

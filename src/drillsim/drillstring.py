@@ -297,7 +297,7 @@ def buoyed_weight(weight_in_air, steel_area, inner_area, mud_density_out, mud_de
     --------
     >>> a = 0.00392  # 5 in 19.5 ppf body, m^2
     >>> round(float(buoyed_weight(7850 * 9.80665 * a, a, 0.0094, 1200.0)), 1)
-    255.7
+    255.6
     """
     rho_o = as_scalar("mud_density_out", mud_density_out, lo=0.0, hi=3000.0, unit="kg/m^3")
     rho_i = (

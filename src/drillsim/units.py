@@ -16,7 +16,7 @@ Examples
 >>> round(parse_quantity("12.25 in", "length"), 6)
 0.31115
 >>> round(parse_quantity("10.5 ppg", "density"), 2)
-1258.17
+1258.18
 >>> round(from_si(1258.17, "density", "sg"), 4)
 1.2582
 """

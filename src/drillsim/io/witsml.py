@@ -10,7 +10,7 @@ import numpy as np
 from drillsim import units
 from drillsim.trajectory.survey import Survey, minimum_curvature
 
-__all__ = ["read_witsml_trajectory"]
+__all__ = ["read_witsml_log", "read_witsml_trajectory"]
 
 _NS = "{http://www.witsml.org/schemas/1series}"
 
@@ -115,3 +115,84 @@ def read_witsml_trajectory(path, *, index: int = 0) -> Survey:
     )
     survey.reference.update({k: data[k] for k in ("tvd", "north", "east", "dls")})
     return survey
+
+
+_LOG_KIND_BY_UNIT = {
+    "m": "length",
+    "ft": "length",
+    "N": "force",
+    "kN": "force",
+    "klbf": "force",
+    "N.m": "torque",
+    "kN.m": "torque",
+    "Pa": "pressure",
+    "kPa": "pressure",
+    "bar": "pressure",
+    "psi": "pressure",
+    "kg/m3": "density",
+    "m3/s": "flow_rate",
+    "m/s": "rop",
+    "c/s": "rotary_speed",
+    "rpm": "rotary_speed",
+    "s": "time",
+    "K": "temperature",
+    "m3": "volume",
+}
+
+
+def read_witsml_log(paths):
+    """Read WITSML 1.4.1.1 ``log`` objects (one file or several chunks) into one table.
+
+    Each curve is converted through the units layer to drillsim's internal unit of its kind
+    (rotary speed in rev/min, everything else SI) where the unit is known, and the column is
+    named ``"<mnemonic> [<unit>]"``; unknown units are kept as given. The time index becomes a
+    UTC ``DatetimeIndex``; rows from several chunks are concatenated in time order with exact
+    duplicates removed.
+
+    Parameters
+    ----------
+    paths : str, Path or sequence of them
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    import pandas as pd
+
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    frames = []
+    for path in paths:
+        path = Path(path)
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as exc:
+            raise ValueError(f"{path}: not a readable XML file: {exc}") from None
+        for log in root.iter(_NS + "log"):
+            data = log.find(_NS + "logData")
+            if data is None:
+                continue
+            mnemonics = data.findtext(_NS + "mnemonicList", "").split(",")
+            uoms = data.findtext(_NS + "unitList", "").split(",")
+            rows = [el.text.split(",") for el in data.findall(_NS + "data") if el.text]
+            if not rows:
+                continue
+            table = pd.DataFrame(rows, columns=mnemonics)
+            index_col = mnemonics[0]
+            out = {}
+            for name, uom in zip(mnemonics[1:], uoms[1:], strict=False):
+                values = pd.to_numeric(table[name], errors="coerce").to_numpy(dtype=float)
+                kind = _LOG_KIND_BY_UNIT.get(uom)
+                if kind is not None:
+                    values = units.to_si(values, uom, kind)
+                    label = units.KINDS[kind].replace("**", "").replace("*", ".")
+                else:
+                    label = uom
+                out[f"{name} [{label}]"] = values
+            frame = pd.DataFrame(out, index=pd.to_datetime(table[index_col], utc=True))
+            frame.index.name = "time"
+            frames.append(frame)
+    if not frames:
+        raise ValueError(f"no log data in {', '.join(str(p) for p in paths)}")
+    full = pd.concat(frames).sort_index()
+    return full[~full.index.duplicated(keep="first")]

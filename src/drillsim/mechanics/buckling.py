@@ -102,7 +102,7 @@ def sinusoidal_buckling_load(
     5 in drill pipe in 8.5 in hole at 60 deg:
 
     >>> round(float(sinusoidal_buckling_load(207e9, 4.9e-6, 260.0, 60.0, 0.0445)))
-    95328
+    143280
     """
     e, i, w, inc, r = _args(
         youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance
@@ -124,7 +124,7 @@ def helical_buckling_load(
     Examples
     --------
     >>> round(float(helical_buckling_load(207e9, 4.9e-6, 260.0, 60.0, 0.0445)))
-    269627
+    405257
     """
     e, i, w, inc, r = _args(
         youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance

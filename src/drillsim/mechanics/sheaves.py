@@ -76,7 +76,7 @@ def deadline_hookload(
     Examples
     --------
     >>> round(deadline_hookload(1e6, 10, 0.97, "hoisting"))
-    875280
+    868584
     """
     w = as_array("hook_load", hook_load, lo=0.0, unit="N", ndim=None)
     tw = as_scalar("travelling_weight", travelling_weight, lo=0.0, unit="N")

@@ -115,12 +115,23 @@ class CalibrationResult:
     rms_error : float
         Root-mean-square residual of the fit [N].
     n_points : int
+    friction_std_error : float
+        Standard error of the fitted friction factor [-] from the linearised least-squares
+        problem, ``rms_error / sqrt(sum(s_i^2))`` with ``s_i`` the sensitivity of each model
+        hookload to the friction factor [N] (centred when the offset is fitted). Large where
+        the hole is too straight or vertical for drag to show in the hookload.
     """
 
     friction: float
     offset: float
     rms_error: float
     n_points: int
+    friction_std_error: float
+
+    @property
+    def identifiable(self) -> bool:
+        """True if the data pin the friction factor down to better than +/-0.05."""
+        return self.friction_std_error < 0.05
 
 
 class StringModel:
@@ -390,7 +401,15 @@ class StringModel:
         resid = h - model(mu)
         offset = float(resid.mean()) if fit_offset else 0.0
         rms = float(np.sqrt(np.mean((resid - offset) ** 2)))
-        return CalibrationResult(mu, offset, rms, int(d.size))
+        step = 0.02
+        sens = (model(min(mu + step, 1.0)) - model(max(mu - step, 0.0))) / (
+            min(mu + step, 1.0) - max(mu - step, 0.0)
+        )
+        if fit_offset:
+            sens = sens - sens.mean()
+        ss = float(np.sqrt(np.sum(sens * sens)))
+        std = rms / ss if ss > 0 else math.inf
+        return CalibrationResult(mu, offset, rms, int(d.size), std)
 
 
 def _buckling(g: StringGeometry, res: TorqueDragResult) -> BucklingResult:

@@ -65,7 +65,7 @@ def dogleg(inc1, azi1, inc2, azi2) -> np.ndarray:
 
     Examples
     --------
-    >>> float(dogleg(10.0, 0.0, 20.0, 0.0))
+    >>> round(float(dogleg(10.0, 0.0, 20.0, 0.0)), 12)
     10.0
     """
     t1 = tangent(inc1, azi1)
@@ -416,7 +416,7 @@ def minimum_curvature(
     tvd0 = as_scalar("tvd0", tvd0, unit="m")
     north0 = as_scalar("north0", north0, unit="m")
     east0 = as_scalar("east0", east0, unit="m")
-    tvd, north, east, dls, azi, status = _mincurve_kernel(md, inc, azi, tvd0, north0, east0)
+    tvd, north, east, dls, azi_wrapped, status = _mincurve_kernel(md, inc, azi, tvd0, north0, east0)
     if status == 1:
         _check_stations(md, inc, azi)  # raises with the argument, value and range
     if status >= 2:
@@ -425,4 +425,4 @@ def minimum_curvature(
             f"inc/azi: stations {k - 1} and {k} point in opposite directions (dogleg "
             "180 deg); no circular arc joins them"
         )
-    return Survey(md, inc, azi, tvd, north, east, dls, name=name)
+    return Survey(md, inc, azi_wrapped, tvd, north, east, dls, name=name)

@@ -1,0 +1,89 @@
+import numpy as np
+import pytest
+
+from drillsim.io import read_survey_csv, read_witsml_log, read_witsml_trajectory
+
+WITSML = """<?xml version="1.0" encoding="UTF-8"?>
+<trajectorys xmlns="http://www.witsml.org/schemas/1series" version="1.4.1.1">
+ <trajectory uidWell="w" uidWellbore="wb" uid="t"><nameWellbore>Test A</nameWellbore>
+  <trajectoryStation uid="1"><md uom="ft">0</md><tvd uom="ft">0</tvd>
+   <incl uom="dega">0</incl><azi uom="dega">0</azi></trajectoryStation>
+  <trajectoryStation uid="3"><md uom="ft">2000</md><incl uom="dega">20</incl>
+   <azi uom="dega">45</azi></trajectoryStation>
+  <trajectoryStation uid="2"><md uom="ft">1000</md><incl uom="dega">10</incl>
+   <azi uom="dega">45</azi><dls uom="dega/100ft">1.0</dls></trajectoryStation>
+ </trajectory></trajectorys>"""
+
+
+def test_csv_with_units_in_header(tmp_path):
+    p = tmp_path / "s.csv"
+    p.write_text("MD [ft],Inc (deg),Azimuth [deg]\n0,0,0\n1000,10,45\n2000,20,45\n")
+    s = read_survey_csv(p)
+    np.testing.assert_allclose(s.md, [0.0, 304.8, 609.6])
+    assert s.name == "s"
+
+
+def test_csv_unit_flag_and_whitespace(tmp_path):
+    p = tmp_path / "s.txt"
+    p.write_text("# a comment\nmd inc azi\n0 0 0\n1000 10 45\n")
+    s = read_survey_csv(p, md_unit="ft")
+    assert s.md[-1] == pytest.approx(304.8)
+
+
+def test_csv_keeps_file_positions(tmp_path):
+    p = tmp_path / "s.csv"
+    p.write_text("MD_m,Inc_deg,Azi_deg,TVD_m,North_m,East_m\n0,0,0,10,5,100\n100,0,0,110,5,100\n")
+    s = read_survey_csv(p)
+    # tied in at the file's first position
+    assert (s.tvd[0], s.north[0], s.east[0]) == (10.0, 5.0, 100.0)
+    np.testing.assert_allclose(s.reference["tvd"], [10.0, 110.0])
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("md,inc\n0,0\n", "no column for azi"),
+        ("md,inc,azi\n0,0,x\n", "not a number"),
+        ("md [lightyearz],inc,azi\n0,0,0\n", "unknown unit"),
+        ("md,inc,azi\n0,0,0\n10,,0\n", "missing inc"),
+        ("md,inc,azi\n0,0,0\n10,200,0\n", "inc must be in"),
+    ],
+)
+def test_csv_errors(tmp_path, text, message):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        read_survey_csv(p)
+
+
+def test_witsml_trajectory_sorted_converted(tmp_path):
+    p = tmp_path / "t.xml"
+    p.write_text(WITSML)
+    s = read_witsml_trajectory(p)
+    assert s.name == "Test A"
+    np.testing.assert_allclose(s.md, [0.0, 304.8, 609.6])
+    np.testing.assert_allclose(s.inc, [0.0, 10.0, 20.0])
+    # 1 deg/100 ft in deg/30 m
+    assert s.reference["dls"][1] == pytest.approx(30.0 / 30.48)
+
+
+def test_witsml_not_xml(tmp_path):
+    p = tmp_path / "t.xml"
+    p.write_text("this is not xml")
+    with pytest.raises(ValueError, match="not a readable XML"):
+        read_witsml_trajectory(p)
+
+
+def test_witsml_log(tmp_path):
+    p = tmp_path / "log.xml"
+    p.write_text("""<?xml version="1.0"?><logs xmlns="http://www.witsml.org/schemas/1series">
+    <log><logData><mnemonicList>Time,HKLD,SURF_RPM,BITDEP</mnemonicList>
+    <unitList>unitless,kN,c/s,m</unitList>
+    <data>2016-09-29T00:00:01.000Z,1000,1.5,100</data>
+    <data>2016-09-29T00:00:00.000Z,900,1.0,</data></logData></log></logs>""")
+    df = read_witsml_log(p)
+    assert list(df.columns) == ["HKLD [N]", "SURF_RPM [rpm]", "BITDEP [m]"]
+    assert df["HKLD [N]"].iloc[0] == 900e3  # sorted by time
+    assert df["SURF_RPM [rpm]"].iloc[1] == pytest.approx(90.0)
+    assert np.isnan(df["BITDEP [m]"].iloc[0])
+    assert str(df.index.tz) == "UTC"

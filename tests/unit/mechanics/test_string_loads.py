@@ -1,0 +1,116 @@
+import math
+
+import numpy as np
+import pytest
+
+from drillsim.drillstring import Component, DrillString
+from drillsim.mechanics import StringModel, vertical_survey
+from drillsim.trajectory import Target, TieIn, plan_trajectory
+from drillsim.wellbore import Wellbore
+from drillsim.wells import default_well
+
+G = 9.80665
+
+
+def simple_string(length=3000.0):
+    return DrillString(
+        (
+            Component("collar", 0.1651, 0.0714, 100.0),
+            Component(
+                "drill_pipe", 0.127, 0.1086, length, tool_joint_od=0.1683, tool_joint_length=0.8
+            ),
+        )
+    )
+
+
+def test_vertical_hookload_is_buoyed_weight_in_every_off_bottom_mode():
+    string = simple_string()
+    wb = Wellbore.simple(500.0, 0.2205, 0.2159)
+    model = StringModel(vertical_survey(2000.0), string, wb, 1200.0)
+    s = string.to_depth(2000.0)
+    expected = sum(
+        c.weight_in_air * c.length * (1 - 1200.0 / c.material.density) for c in s.components
+    )
+    for mode in ("pickup", "slackoff", "rotating"):
+        # same mud inside and out: Archimedes gives w_air (1 - rho_m / rho_s) exactly
+        assert model.loads(2000.0, mode).hookload == pytest.approx(expected, rel=1e-12)
+
+
+def test_geometry_splits_at_component_and_casing_boundaries():
+    model = StringModel(
+        vertical_survey(1500.0, 100.0),
+        simple_string(),
+        Wellbore.simple(1234.5, 0.2205, 0.2159),
+        1100.0,
+    )
+    g = model.geometry(1500.0)
+    assert 1234.5 in g.md and 1400.0 in g.md
+    assert np.diff(g.md).max() <= 30.0 + 1e-9
+    assert g.friction[g.md[:-1] < 1234.5].max() == pytest.approx(0.25)
+    assert g.friction[g.md[:-1] >= 1234.5].min() == pytest.approx(0.35)
+
+
+def test_bit_below_last_station_extends_straight():
+    model = StringModel(
+        vertical_survey(1000.0), simple_string(), Wellbore.simple(500.0, 0.2205, 0.2159), 1100.0
+    )
+    assert model.geometry(1100.0).md[-1] == pytest.approx(1100.0)
+
+
+def test_max_wob_is_the_helical_onset():
+    w = default_well()
+    model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
+    td = w.plan.total_depth
+    wob = model.max_wob(td, "sliding")
+    assert 0.0 < wob < 2e6
+    assert not model.buckling(td, "sliding", wob * 0.99).helical.any()
+    assert model.buckling(td, "sliding", wob * 1.01).helical.any()
+
+
+def test_broomstick_is_ordered():
+    w = default_well()
+    model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
+    depths = np.array([1000.0, 2000.0, 3000.0])
+    b = model.broomstick(depths, [0.1, 0.3])
+    assert np.all(b["pickup"][1] > b["pickup"][0])
+    assert np.all(b["slackoff"][1] < b["slackoff"][0])
+    np.testing.assert_allclose(b["rotating"][0], b["rotating"][1], rtol=1e-12)
+
+
+def test_calibration_recovers_a_known_friction(rng):
+    plan = plan_trajectory(TieIn(), [Target(1800.0, 1200.0, 0.0)], 3.0, hold_before=400.0)
+    wb = Wellbore.simple(800.0, 0.2205, 0.2159, 0.3, 0.3)
+    model = StringModel(plan.survey, simple_string(), wb, 1200.0)
+    depths = np.linspace(1000.0, plan.total_depth, 12)
+    true = np.array([model.loads(d, "pickup", friction=0.27).hookload for d in depths])
+    noisy = true + rng.normal(0.0, 2e3, depths.size) + 2.5e5  # sensor noise + block weight
+    cal = model.calibrate_friction(depths, noisy, "pickup", fit_offset=True)
+    # 2 kN noise on ~1 MN readings moves the fit by well under 0.01 in friction factor
+    assert cal.friction == pytest.approx(0.27, abs=0.01)
+    assert cal.offset == pytest.approx(2.5e5, rel=0.02)
+    assert cal.rms_error < 3e3
+
+
+def test_string_that_does_not_fit_is_an_error():
+    fat = DrillString(
+        (Component("collar", 0.25, 0.07, 100.0), Component("drill_pipe", 0.127, 0.1086, 1000.0))
+    )
+    model = StringModel(vertical_survey(800.0), fat, Wellbore.simple(300.0, 0.2205, 0.2159), 1100.0)
+    with pytest.raises(ValueError, match="does not fit"):
+        model.geometry(800.0)
+
+
+def test_floating_string_is_an_error():
+    alu = DrillString((Component("drill_pipe", 0.127, 0.1086, 1000.0, linear_weight=30.0),))
+    model = StringModel(vertical_survey(800.0), alu, Wellbore.simple(300.0, 0.2205, 0.2159), 2500.0)
+    with pytest.raises(ValueError, match="floats"):
+        model.geometry(800.0)
+
+
+def test_calibrate_needs_a_moving_mode():
+    model = StringModel(
+        vertical_survey(800.0), simple_string(), Wellbore.simple(300.0, 0.2205, 0.2159), 1100.0
+    )
+    with pytest.raises(ValueError, match="pickup"):
+        model.calibrate_friction([500.0], [1e5], "rotating")
+    assert math.isfinite(model.loads(500.0, "rotating").hookload)

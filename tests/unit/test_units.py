@@ -1,0 +1,72 @@
+import numpy as np
+import pytest
+
+from drillsim import units
+
+
+# Exact conversion factors from NIST SP 811 (inch = 0.0254 m, lbf = 4.4482216152605 N,
+# US gallon = 3.785411784e-3 m^3, pound = 0.45359237 kg, psi = 6894.757293168 Pa).
+@pytest.mark.parametrize(
+    ("text", "kind", "expected"),
+    [
+        ("12.25 in", "length", 12.25 * 0.0254),
+        ("10.5 ppg", "density", 10.5 * 0.45359237 / 3.785411784e-3),
+        ("650 gpm", "flow_rate", 650 * 3.785411784e-3 / 60.0),
+        ("25 klbf", "force", 25e3 * 4.4482216152605),
+        ("15 kft.lbf", "torque", 15e3 * 0.3048 * 4.4482216152605),
+        ("3000 psi", "pressure", 3000 * 6894.757293168),
+        ("1.25 sg", "density", 1250.0),
+        ("2200 L/min", "flow_rate", 2.2 / 60.0),
+        ("25 kN.m", "torque", 25e3),
+        ("120 rpm", "rotary_speed", 120.0),
+        ("2 c/s", "rotary_speed", 120.0),
+        ("3 deg/100ft", "dls", 3.0 * 30.0 / 30.48),
+        ("15 lbf/100ft2", "stress", 15 * 4.4482216152605 / (100 * 0.3048**2)),
+        ("0.5 rad", "angle", np.degrees(0.5)),
+    ],
+)
+def test_parse_quantity_matches_nist_factors(text, kind, expected):
+    # pint's definitions are exact to double precision; 1e-12 relative is rounding only.
+    assert units.parse_quantity(text, kind) == pytest.approx(expected, rel=1e-12)
+
+
+def test_round_trip_through_each_system():
+    for system in units.SYSTEMS:
+        for kind in ("length", "force", "torque", "pressure", "density", "flow_rate", "rop"):
+            unit = units.unit_for(kind, system)
+            back = units.to_si(units.from_si(1234.5, kind, unit), unit, kind)
+            assert back == pytest.approx(1234.5, rel=1e-12), (system, kind)
+
+
+def test_bare_number_takes_default_or_internal_unit():
+    assert units.parse_quantity(3.0, "length") == 3.0
+    assert units.parse_quantity("3", "length", default_unit="ft") == pytest.approx(0.9144)
+
+
+def test_arrays_convert():
+    out = units.convert(np.array([1.0, 2.0]), "ft", "m")
+    np.testing.assert_allclose(out, [0.3048, 0.6096], rtol=1e-15)
+
+
+def test_temperature_offset():
+    assert units.parse_quantity("60 degF", "temperature") == pytest.approx(288.7055556, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "message"),
+    [
+        ("3 ppg", "length", "dimensions differ"),
+        ("3 furlongz", "length", "unknown unit"),
+        ("abc", "length", "cannot read"),
+        ("nan m", "length", "cannot read"),
+        ("3 m", "colour", "unknown quantity kind"),
+    ],
+)
+def test_bad_units_are_clear_errors(text, kind, message):
+    with pytest.raises(units.UnitError, match=message):
+        units.parse_quantity(text, kind)
+
+
+def test_unknown_system():
+    with pytest.raises(units.UnitError, match="unknown unit system"):
+        units.unit_for("length", "imperial-ish")
