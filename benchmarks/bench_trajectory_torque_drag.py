@@ -32,6 +32,19 @@ def best_of(fn, repeats):
     return min(times)
 
 
+def best_of_interleaved(fns, repeats):
+    """Minimum time of each function, the calls alternating so both see the same machine."""
+    for fn in fns:
+        fn()
+    best = [float("inf")] * len(fns)
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t0)
+    return best
+
+
 def synthetic_well(n, seed=1, spacing=10.0):
     """A 3D well: vertical, build, turns through north, beyond horizontal, noisy stations."""
     rng = np.random.default_rng(seed)
@@ -43,12 +56,20 @@ def synthetic_well(n, seed=1, spacing=10.0):
     return md, inc, azi
 
 
-def bench_mincurve(n=100_000, repeats=60):
+def bench_mincurve(n=100_000, repeats=100):
     from wellpathpy.mincurve import minimum_curvature as wp_mincurve
 
+    from drillsim.trajectory.survey import _mincurve_kernel
+
     md, inc, azi = synthetic_well(n)
-    t_ours = best_of(lambda: minimum_curvature(md, inc, azi), repeats)
-    t_wp = best_of(lambda: wp_mincurve(md, inc, azi, course_length=30), repeats)
+    t_ours, t_wp, t_one = best_of_interleaved(
+        [
+            lambda: minimum_curvature(md, inc, azi),
+            lambda: wp_mincurve(md, inc, azi, course_length=30),
+            lambda: _mincurve_kernel(md, inc, azi, 0.0, 0.0, 0.0),  # the one-core kernel
+        ],
+        repeats,
+    )
     ours = minimum_curvature(md, inc, azi)
     tvd, north, east, dls = wp_mincurve(md, inc, azi, course_length=30)
     dpos = max(
@@ -63,6 +84,10 @@ def bench_mincurve(n=100_000, repeats=60):
     print(f"  drillsim   {t_ours * 1e3:8.2f} ms")
     print(f"  wellpathpy {t_wp * 1e3:8.2f} ms")
     print(f"  ratio      {t_wp / t_ours:8.1f}x   (goal >= 5x)")
+    print(
+        f"  one core   {t_one * 1e3:8.2f} ms, {t_wp / t_one:.1f}x (the serial kernel drillsim "
+        "uses below 20,000 stations)"
+    )
     print(
         f"  max |position difference| {dpos:.2e} m (goal <= 1e-6 m), max |DLS diff| "
         f"{ddls:.2e} deg/30m"

@@ -170,6 +170,79 @@ def _mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - c
     return tvd, north, east, dls, azw, status
 
 
+#: From this many stations on, minimum curvature runs on all cores (threads start in ~50 us).
+PARALLEL_FROM = 20_000
+
+
+@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
+def _mincurve_kernel_parallel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover
+    """The same computation as :func:`_mincurve_kernel` in three passes for many stations.
+
+    Tangents per station and increments per course are independent and run in parallel; the
+    running sum of the increments is the only sequential pass. Returns the same tuple.
+    """
+    n = md.shape[0]
+    d = math.pi / 180.0
+    tx = np.empty(n)
+    ty = np.empty(n)
+    tz = np.empty(n)
+    azw = np.empty(n)
+    bad = 0
+    for k in numba.prange(n):
+        if not (0.0 <= inc[k] <= 180.0) or not math.isfinite(md[k]) or not math.isfinite(azi[k]):
+            bad += 1
+        elif k > 0 and not md[k] > md[k - 1]:
+            bad += 1
+        ak = azi[k]
+        azw[k] = ak if 0.0 <= ak < 360.0 else ak % 360.0
+        si = math.sin(inc[k] * d)
+        tx[k] = si * math.cos(ak * d)
+        ty[k] = si * math.sin(ak * d)
+        tz[k] = math.cos(inc[k] * d)
+    tvd = np.empty(n)
+    north = np.empty(n)
+    east = np.empty(n)
+    dls = np.empty(n)
+    if bad > 0:
+        return tvd, north, east, dls, azw, 1
+    opposite = n
+    for k in numba.prange(1, n):
+        ax, ay, az = tx[k - 1], ty[k - 1], tz[k - 1]
+        bx, by, bz = tx[k], ty[k], tz[k]
+        dx, dy, dz = bx - ax, by - ay, bz - az
+        nd2 = dx * dx + dy * dy + dz * dz
+        ns2 = 4.0 - nd2
+        if ns2 < 1e-12:
+            opposite = min(opposite, k)
+            ns2 = 1e-12
+        x2 = nd2 / ns2
+        if x2 < 1e-4:
+            ratio = 1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0 + x2 / 9.0)))
+            rf = 1.0 / ratio
+            beta = 2.0 * math.sqrt(x2) * ratio
+        else:
+            x = math.sqrt(x2)
+            beta = 2.0 * math.atan(x)
+            rf = 2.0 * x / beta
+        ds = md[k] - md[k - 1]
+        h = 0.5 * ds * rf
+        tvd[k] = h * (bz + az)
+        north[k] = h * (bx + ax)
+        east[k] = h * (by + ay)
+        dls[k] = beta / d / ds * 30.0
+    if opposite < n:
+        return tvd, north, east, dls, azw, opposite + 2
+    tvd[0] = tvd0
+    north[0] = north0
+    east[0] = east0
+    dls[0] = 0.0
+    for k in range(1, n):
+        tvd[k] += tvd[k - 1]
+        north[k] += north[k - 1]
+        east[k] += east[k - 1]
+    return tvd, north, east, dls, azw, 0
+
+
 @dataclass(frozen=True, eq=False)
 class Survey:
     """A well path: survey stations and their minimum-curvature positions.
@@ -398,7 +471,8 @@ def minimum_curvature(
     -----
     Seed section 2 (Miska 2011); see the module docstring for the equations. Exact for a zero
     dogleg (ratio factor 1), for inclinations above 90 deg and across the north azimuth (the
-    tangent vectors know no wrap). Valid for any dogleg below 180 deg.
+    tangent vectors know no wrap). Valid for any dogleg below 180 deg. From
+    :data:`PARALLEL_FROM` stations on, the compiled kernel runs on all cores.
 
     Examples
     --------
@@ -416,7 +490,8 @@ def minimum_curvature(
     tvd0 = as_scalar("tvd0", tvd0, unit="m")
     north0 = as_scalar("north0", north0, unit="m")
     east0 = as_scalar("east0", east0, unit="m")
-    tvd, north, east, dls, azi_wrapped, status = _mincurve_kernel(md, inc, azi, tvd0, north0, east0)
+    kernel = _mincurve_kernel_parallel if md.size >= PARALLEL_FROM else _mincurve_kernel
+    tvd, north, east, dls, azi_wrapped, status = kernel(md, inc, azi, tvd0, north0, east0)
     if status == 1:
         _check_stations(md, inc, azi)  # raises with the argument, value and range
     if status >= 2:
