@@ -153,6 +153,62 @@ def run(
 
 
 @app.command()
+def bit(
+    unit_system: str = typer.Option("metric", "--units", help=_SYSTEM_HELP),
+    formation: str = typer.Option("Balder tuff", help="Formation of the built-in well."),
+) -> None:
+    """ROP, TOB and MSE over a WOB x RPM grid for the built-in bit and a built-in rock."""
+    from drillsim.bit import confined_compressive_strength, drillbotics_bit_model
+    from drillsim.indicators import mechanical_specific_energy
+    from drillsim.wells import default_well
+
+    if unit_system not in units.SYSTEMS:
+        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    w = default_well()
+    names = [f.name for f in w.formations]
+    if formation not in names:
+        raise typer.BadParameter(f"{formation!r}; built-in: {', '.join(names)}")
+    rock = w.formations[names.index(formation)]
+    tvd = rock.top_tvd + 100.0
+    dp = (w.mud_density - rock.pore_gradient) * 9.80665 * tvd
+    ccs = confined_compressive_strength(rock.ucs, rock.friction_angle, dp)
+    sysu = unit_system
+    console.rule(f"[bold]8 1/2 in PDC bit in {rock.name}")
+    console.print(
+        f"UCS {_fmt(rock.ucs, 'stress', sysu)} {_u('stress', sysu)}, friction angle "
+        f"{rock.friction_angle:g} deg, differential pressure {_fmt(dp, 'pressure', sysu)} "
+        f"{_u('pressure', sysu)} at {tvd:,.0f} m TVD -> CCS {_fmt(ccs, 'stress', sysu)} "
+        f"{_u('stress', sysu)}; DSATS bit model, mu = {rock.aggressiveness:g} x "
+        f"{w.bit_aggressiveness:g}, efficiency {w.bit_efficiency:g}"
+    )
+    wobs = np.array([5.0, 10.0, 15.0, 20.0, 25.0]) * 1e3 * 9.80665  # 5-25 t
+    rpms = np.array([60.0, 90.0, 120.0, 150.0, 180.0])
+    grid_w, grid_n = np.meshgrid(wobs, rpms, indexing="ij")
+    r = drillbotics_bit_model(
+        rock.aggressiveness,
+        w.bit_aggressiveness,
+        grid_w,
+        grid_n,
+        w.bit_efficiency,
+        w.bit_diameter,
+        ccs,
+    )
+    mse = mechanical_specific_energy(grid_w, grid_n, r.tob, r.rop, w.bit_diameter)
+    for title, values, kind, digits in (
+        ("ROP", r.rop, "rop", 1),
+        ("TOB", r.tob, "torque", 2),
+        ("MSE", mse, "stress", 0),
+    ):
+        t = Table(title=f"{title} ({_u(kind, sysu)})")
+        t.add_column(f"WOB ({_u('force', sysu)})", justify="right")
+        for n in rpms:
+            t.add_column(f"{n:.0f} rpm", justify="right")
+        for i, wob_n in enumerate(wobs):
+            t.add_row(_fmt(wob_n, "force", sysu), *(_fmt(v, kind, sysu, digits) for v in values[i]))
+        console.print(t)
+
+
+@app.command()
 def survey(
     path: Path = typer.Argument(..., exists=True, dir_okay=False, help="CSV or WITSML file."),
     unit_system: str = typer.Option("si", "--units", help=_SYSTEM_HELP),

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from drillsim.drillstring import Component, DrillString
+from drillsim.formation import Formation
 from drillsim.trajectory import Target, TieIn, WellPlan, plan_trajectory
 from drillsim.units import parse_quantity as q
 from drillsim.wellbore import HoleSection, Wellbore
@@ -30,6 +31,17 @@ class BuiltinWell:
     mud_density: float  # [kg/m^3]
     dls_max: float  # [deg/30 m]
     bit_diameter: float  # [m]
+    formations: tuple[Formation, ...] = ()
+    bit_aggressiveness: float = 0.8  # Drillbotics bit model [-]
+    bit_efficiency: float = 0.35  # mechanical efficiency at the bit [-]
+
+    def formation_at(self, tvd: float) -> Formation:
+        """The formation at a true vertical depth [m]."""
+        current = self.formations[0]
+        for f in self.formations:
+            if f.top_tvd <= tvd:
+                current = f
+        return current
 
 
 def default_well() -> BuiltinWell:
@@ -106,4 +118,12 @@ def default_well() -> BuiltinWell:
         ),
         name="8 1/2 in RSS string",
     )
-    return BuiltinWell("default", plan, wellbore, string, q("1.25 sg", "density"), dls_max, bit)
+    formations = (
+        Formation("Nordland shale", 0.0, 15e6, 20.0, 1030.0, 1550.0, 1.2, 0.5, 0.0),
+        Formation("Hordaland claystone", 800.0, 30e6, 24.0, 1050.0, 1650.0, 1.0, 0.8, 0.2),
+        Formation("Balder tuff", 1600.0, 55e6, 30.0, 1080.0, 1750.0, 0.8, 1.5, -0.3),
+        Formation("Heimdal sandstone", 2100.0, 70e6, 34.0, 1150.0, 1850.0, 0.9, 2.5, 0.4),
+    )
+    return BuiltinWell(
+        "default", plan, wellbore, string, q("1.25 sg", "density"), dls_max, bit, formations
+    )
