@@ -7,6 +7,8 @@ or a silently wrong number further down.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["as_array", "as_scalar", "per_course", "require_increasing"]
@@ -37,6 +39,14 @@ def as_array(
     ValueError
         Naming ``name``, the offending value and the allowed range.
     """
+    if (
+        ndim is None
+        and min_size <= 1
+        and isinstance(value, (float, int))
+        and not isinstance(value, bool)
+    ):
+        # the hot path for scalars (per-step calls): plain float checks, same messages
+        return np.asarray(_check_float(name, float(value), lo, hi, lo_open, hi_open, unit))
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -76,6 +86,17 @@ def as_array(
     return arr
 
 
+def _check_float(name, v, lo, hi, lo_open, hi_open, unit) -> float:
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite; element 0 is {v!r}")
+    if (lo is not None and (v <= lo if lo_open else v < lo)) or (
+        hi is not None and (v >= hi if hi_open else v > hi)
+    ):
+        u = f" {unit}" if unit else ""
+        raise ValueError(f"{name} must be in {_range(lo, hi, lo_open, hi_open)}{u}, got {v!r}")
+    return v
+
+
 def _range(lo, hi, lo_open, hi_open) -> str:
     left = "(" if lo_open or lo is None else "["
     right = ")" if hi_open or hi is None else "]"
@@ -86,6 +107,16 @@ def _range(lo, hi, lo_open, hi_open) -> str:
 
 def as_scalar(name: str, value, **kwargs) -> float:
     """Return ``value`` as a float after the checks of :func:`as_array`."""
+    if isinstance(value, (float, int)) and not isinstance(value, bool):
+        return _check_float(
+            name,
+            float(value),
+            kwargs.get("lo"),
+            kwargs.get("hi"),
+            kwargs.get("lo_open", False),
+            kwargs.get("hi_open", False),
+            kwargs.get("unit", ""),
+        )
     arr = as_array(name, value, ndim=None, **kwargs)
     if arr.size != 1:
         raise ValueError(f"{name} must be a single number, got shape {arr.shape}")

@@ -209,6 +209,158 @@ def bit(
 
 
 @app.command()
+def hydraulics(
+    unit_system: str = typer.Option("metric", "--units", help=_SYSTEM_HELP),
+    flow: str = typer.Option(None, help="Flow rate (default: the well's, 2200 L/min)."),
+    rop: str = typer.Option("20 m/h", help="ROP, for the cuttings load."),
+) -> None:
+    """SPP and ECD breakdown at TD, and surge/swab tripping speeds, for the built-in well."""
+    from drillsim.hydraulics import (
+        CirculatingSystem,
+        safe_tripping_speed,
+        total_flow_area,
+        tripping_check,
+    )
+    from drillsim.wells import default_well
+
+    if unit_system not in units.SYSTEMS:
+        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    w = default_well()
+    try:
+        q = units.parse_quantity(flow, "flow_rate") if flow else w.flow_rate
+        rop_ms = units.parse_quantity(rop, "rop")
+    except units.UnitError as exc:
+        raise typer.BadParameter(str(exc)) from None
+    sysu = unit_system
+    td = w.plan.total_depth
+    system = CirculatingSystem(
+        w.plan.survey,
+        w.string,
+        w.wellbore,
+        td,
+        w.mud_density,
+        w.bingham,
+        total_flow_area(w.nozzle_diameters),
+        drive_pressure_drop=w.drive_pressure_drop,
+    )
+    res = system.solve(q, rop=rop_ms, cuttings_density=w.cuttings_density)
+    rh = w.bingham
+    console.rule("[bold]Hydraulics of the built-in well at TD")
+    console.print(
+        f"flow {_fmt(q, 'flow_rate', sysu)} {_u('flow_rate', sysu)}, mud "
+        f"{_fmt(w.mud_density, 'density', sysu, 2)} {_u('density', sysu)}, PV "
+        f"{rh.plastic_viscosity * 1e3:.1f} cP, YP {_fmt(rh.yield_point, 'yield_stress', sysu, 1)} "
+        f"{_u('yield_stress', sysu)}, ROP {_fmt(rop_ms, 'rop', sysu)} {_u('rop', sysu)}"
+    )
+    t = Table(title="Standpipe pressure, term by term")
+    t.add_column("term")
+    t.add_column(f"pressure ({_u('pressure', sysu)})", justify="right")
+    for name, value in res.breakdown().items():
+        t.add_row(name, _fmt(value, "pressure", sysu))
+    console.print(t)
+    sec = Table(title="Annulus by section")
+    for c in (
+        f"MD from ({_u('length', sysu)})",
+        f"MD to ({_u('length', sysu)})",
+        f"velocity ({_u('velocity', sysu)})",
+        "regime",
+        f"loss ({_u('pressure', sysu)})",
+    ):
+        sec.add_column(c, justify="right")
+    for i in range(len(res.md_top)):
+        if system.length[i] <= 0:
+            continue
+        sec.add_row(
+            _fmt(res.md_top[i], "length", sysu),
+            _fmt(res.md_bottom[i], "length", sysu),
+            _fmt(res.annular_velocity[i], "velocity", sysu, 2),
+            str(res.annulus_regime[i]),
+            _fmt(res.annulus_loss[i], "pressure", sysu, 2),
+        )
+    console.print(sec)
+    shoe = w.wellbore.shoe_md
+    ecd = res.ecd([shoe, td])
+    console.print(
+        f"ECD at the shoe ({_fmt(shoe, 'length', sysu)} {_u('length', sysu)} MD): "
+        f"{_fmt(ecd[0], 'density', sysu, 3)} {_u('density', sysu)};  at TD: "
+        f"{_fmt(ecd[1], 'density', sysu, 3)} {_u('density', sysu)}"
+    )
+
+    hb = w.herschel_bulkley
+    tvd_bit = float(system.tvd_edges[-1])
+    tvd_shoe = float(w.plan.survey.interpolate([shoe]).tvd[0])
+    rock = w.formation_at(tvd_bit)
+    shoe_rock = w.formation_at(tvd_shoe)
+    sections = [
+        (
+            system.length[i],
+            system.hole[i],
+            system.pipe_od[i],
+            system.pipe_id[i],
+            system.md_bottom[i] <= shoe + 1e-9,
+        )
+        for i in range(len(system.length))
+        if system.length[i] > 0
+    ]
+    trip = Table(
+        title=f"Tripping at TD: pore {_fmt(rock.pore_gradient, 'density', sysu, 2)}, "
+        f"fracture at shoe {_fmt(shoe_rock.fracture_gradient, 'density', sysu, 2)} "
+        f"{_u('density', sysu)}, margin 0.02 sg"
+    )
+    for c in (
+        f"speed ({_u('velocity', sysu)})",
+        f"surge/swab at bit ({_u('pressure', sysu)})",
+        f"EMW bit ({_u('density', sysu)})",
+        f"EMW shoe ({_u('density', sysu)})",
+        "flag",
+    ):
+        trip.add_column(c, justify="right")
+    for v in (-1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 1.5):
+        c = tripping_check(
+            v,
+            sections,
+            w.mud_density,
+            tvd_bit,
+            tvd_shoe,
+            rock.pore_gradient,
+            shoe_rock.fracture_gradient,
+            hb,
+            margin=20.0,
+        )
+        flag = "kick risk" if c.kick_risk else ("loss risk" if c.loss_risk else "ok")
+        trip.add_row(
+            _fmt(v, "velocity", sysu, 1),
+            _fmt(c.surge_bit, "pressure", sysu, 1),
+            _fmt(c.emw_bit, "density", sysu, 3),
+            _fmt(c.emw_shoe, "density", sysu, 3),
+            flag,
+        )
+    console.print(trip)
+    for direction in ("out", "in"):
+        v = safe_tripping_speed(
+            direction,
+            sections,
+            w.mud_density,
+            tvd_bit,
+            tvd_shoe,
+            rock.pore_gradient,
+            shoe_rock.fracture_gradient,
+            hb,
+            margin=20.0,
+            max_speed=5.0,
+        )
+        limit = "swab: pore pressure" if direction == "out" else "surge: fracture pressure"
+        text = (
+            f"not limiting up to {_fmt(5.0, 'velocity', sysu, 1)}"
+            if v >= 5.0
+            else _fmt(v, "velocity", sysu, 1)
+        )
+        console.print(
+            f"safe tripping speed {direction} ({limit}): {text} {_u('velocity', sysu)} (closed end)"
+        )
+
+
+@app.command()
 def survey(
     path: Path = typer.Argument(..., exists=True, dir_okay=False, help="CSV or WITSML file."),
     unit_system: str = typer.Option("si", "--units", help=_SYSTEM_HELP),

@@ -85,6 +85,7 @@ KINDS: dict[str, str] = {
     "torque": "N*m",
     "pressure": "Pa",
     "stress": "Pa",
+    "yield_stress": "Pa",
     "density": "kg/m**3",
     "flow_rate": "m**3/s",
     "volume": "m**3",
@@ -114,6 +115,7 @@ SYSTEMS: dict[str, dict[str, str]] = {
         "torque": "kft*lbf",
         "pressure": "psi",
         "stress": "psi",
+        "yield_stress": "lbf_per_100ft2",
         "density": "ppg",
         "flow_rate": "gpm",
         "volume": "oil_barrel",
@@ -173,6 +175,8 @@ _ALIASES = {
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.
 _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+# "8 1/2 in", "13/32 in": the fractions of tubular and nozzle sizes
+_MIXED_FRACTION = re.compile(r"^\s*(?:([-+]?\d+)\s+)?(\d+)\s*/\s*(\d+)(?![\d.])\s*(.*?)\s*$")
 
 
 def _normalise_unit(unit: str) -> str:
@@ -319,11 +323,18 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
         value = float(text)
         unit = default_unit if default_unit is not None else target
     else:
-        match = _NUMBER_UNIT.match(str(text))
-        if match is None:
-            raise UnitError(f"{kind}: cannot read {text!r} as a number followed by a unit")
-        value = float(match.group(1))
-        unit = match.group(2) or (default_unit if default_unit is not None else target)
+        frac = _MIXED_FRACTION.match(str(text))
+        if frac is not None and int(frac.group(3)) > 0:
+            whole = int(frac.group(1)) if frac.group(1) else 0
+            part = int(frac.group(2)) / int(frac.group(3))
+            value = whole - part if whole < 0 else whole + part
+            unit = frac.group(4) or (default_unit if default_unit is not None else target)
+        else:
+            match = _NUMBER_UNIT.match(str(text))
+            if match is None:
+                raise UnitError(f"{kind}: cannot read {text!r} as a number followed by a unit")
+            value = float(match.group(1))
+            unit = match.group(2) or (default_unit if default_unit is not None else target)
     if not math.isfinite(value):
         raise UnitError(f"{kind}: {text!r} is not a finite number")
     try:

@@ -23,6 +23,9 @@ from drillsim import units
         ("3 deg/100ft", "dls", 3.0 * 30.0 / 30.48),
         ("15 lbf/100ft2", "stress", 15 * 4.4482216152605 / (100 * 0.3048**2)),
         ("0.5 rad", "angle", np.degrees(0.5)),
+        ("8 1/2 in", "diameter", 8.5 * 0.0254),
+        ("13/32 in", "diameter", 13 / 32 * 0.0254),
+        ("9 5/8 in", "diameter", 9.625 * 0.0254),
     ],
 )
 def test_parse_quantity_matches_nist_factors(text, kind, expected):

@@ -34,6 +34,26 @@ class BuiltinWell:
     formations: tuple[Formation, ...] = ()
     bit_aggressiveness: float = 0.8  # Drillbotics bit model [-]
     bit_efficiency: float = 0.35  # mechanical efficiency at the bit [-]
+    fann: tuple[tuple[float, float], ...] = ()  # (rev/min, dial deg) of the mud
+    nozzle_diameters: tuple[float, ...] = ()  # [m]
+    flow_rate: float = 0.0  # drilling flow rate [m^3/s]
+    drive_pressure_drop: float = 0.0  # RSS or motor pressure drop [Pa]
+    cuttings_density: float = 2600.0  # [kg/m^3]
+
+    @property
+    def bingham(self):
+        """Bingham-plastic rheology from the 600/300 readings."""
+        from drillsim.hydraulics import BinghamPlastic
+
+        f = dict(self.fann)
+        return BinghamPlastic.from_fann(f[600.0], f[300.0])
+
+    @property
+    def herschel_bulkley(self):
+        """Herschel-Bulkley rheology fitted to all readings."""
+        from drillsim.hydraulics import HerschelBulkley
+
+        return HerschelBulkley.from_fann(dict(self.fann))
 
     def formation_at(self, tvd: float) -> Formation:
         """The formation at a true vertical depth [m]."""
@@ -125,5 +145,16 @@ def default_well() -> BuiltinWell:
         Formation("Heimdal sandstone", 2100.0, 70e6, 34.0, 1150.0, 1850.0, 0.9, 2.5, 0.4),
     )
     return BuiltinWell(
-        "default", plan, wellbore, string, q("1.25 sg", "density"), dls_max, bit, formations
+        "default",
+        plan,
+        wellbore,
+        string,
+        q("1.25 sg", "density"),
+        dls_max,
+        bit,
+        formations,
+        fann=((600.0, 55.0), (300.0, 35.0), (200.0, 28.0), (100.0, 20.0), (6.0, 8.0), (3.0, 7.0)),
+        nozzle_diameters=(q("13/32 in", "diameter"),) * 5,
+        flow_rate=q("2200 L/min", "flow_rate"),
+        drive_pressure_drop=q("350 psi", "pressure"),
     )

@@ -1,0 +1,54 @@
+"""Hydraulics: Bingham circulating losses, SPP and ECD (seed 5), surge and swab (seed 6)."""
+
+from drillsim.hydraulics.bingham import (
+    BinghamFlow,
+    bingham_annulus_flow,
+    bingham_annulus_pressure_loss,
+    bingham_pipe_flow,
+    bingham_pipe_pressure_loss,
+    buckingham_reiner_wall_stress,
+    slot_wall_stress,
+)
+from drillsim.hydraulics.circulation import (
+    CirculatingSystem,
+    CirculationResult,
+    SurfaceEquipment,
+    bit_nozzle_pressure_drop,
+    cuttings_concentration,
+    cuttings_hydrostatic,
+    total_flow_area,
+)
+from drillsim.hydraulics.rheology import BinghamPlastic, HerschelBulkley
+from drillsim.hydraulics.surge_swab import (
+    TrippingCheck,
+    geometric_parameters,
+    newtonian_annulus_surge_gradient,
+    safe_tripping_speed,
+    surge_swab_pressure,
+    tripping_check,
+)
+
+__all__ = [
+    "BinghamFlow",
+    "BinghamPlastic",
+    "CirculatingSystem",
+    "CirculationResult",
+    "HerschelBulkley",
+    "SurfaceEquipment",
+    "TrippingCheck",
+    "bingham_annulus_flow",
+    "bingham_annulus_pressure_loss",
+    "bingham_pipe_flow",
+    "bingham_pipe_pressure_loss",
+    "bit_nozzle_pressure_drop",
+    "buckingham_reiner_wall_stress",
+    "cuttings_concentration",
+    "cuttings_hydrostatic",
+    "geometric_parameters",
+    "newtonian_annulus_surge_gradient",
+    "safe_tripping_speed",
+    "slot_wall_stress",
+    "surge_swab_pressure",
+    "total_flow_area",
+    "tripping_check",
+]

@@ -1,0 +1,469 @@
+"""The circulating system: standpipe pressure term by term, and ECD (seed 5).
+
+``SPP = sum dP_in + sum dP_out + dP_tj,in + dP_tj,out + dP_surface + dP_drive + dP_bit``
+(Leonov & Simonyants 2014), and the bottomhole pressure of circulation at any depth is the
+hydrostatic head plus the annular friction above it plus the cuttings load.
+
+- Tool joints (the seed's local losses), per joint of pipe of length ``l_p`` in a section of
+  length ``l``::
+
+      dP_tj,out = (l / l_p) ((D^2 - d^2) / (D^2 - d_tj^2) - 1)^2 rho V_out^2
+      dP_tj,in  = (l / l_p) ((d / d_tj,in)^2 - 1)^2 rho V_in^2        (if d_tj,in < d)
+
+  Borda-Carnot gives half of ``rho V^2 (A/A_tj - 1)^2`` for the expansion behind a joint; the
+  seed's coefficient 1 also covers the contraction in front of it.
+- Surface equipment: ``dP_0 = (a_sp + a_mh + a_sw + a_k) rho Q^2`` [a in 1/m^4].
+- Bit nozzles: ``dP_bit = rho Q^2 / (2 C_d^2 TFA^2)`` with ``C_d = 0.95`` (Bourgoyne et al.
+  1986, eq. 4.88), i.e. ``dP [psi] = 8.311e-5 rho [ppg] Q^2 [gpm] / (C_d^2 TFA^2 [in^2])``
+  (the common ``/ 12,032`` form is this with ``C_d = 1``).
+- Cuttings -- deviation from the seed: the seed writes the extra annular head as
+  ``(1 - phi)(rho_c - rho) g L``, which is not zero without cuttings (``phi = 0``). A mixture of
+  volume fraction ``phi`` of cuttings has density ``phi rho_c + (1 - phi) rho``, so the extra
+  head over a vertical height ``h`` is ``phi (rho_c - rho) g h`` -- used here, with ``h`` the
+  TVD (not the MD) of the loaded annulus.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from drillsim._validate import as_array, as_scalar
+from drillsim.drillstring import DrillString, G
+from drillsim.hydraulics.bingham import LAMINAR, STATIC, TURBULENT
+from drillsim.hydraulics.rheology import BinghamPlastic
+from drillsim.trajectory.survey import Survey
+from drillsim.wellbore import Wellbore
+
+__all__ = [
+    "CirculatingSystem",
+    "CirculationResult",
+    "SurfaceEquipment",
+    "bit_nozzle_pressure_drop",
+    "cuttings_concentration",
+    "cuttings_hydrostatic",
+    "total_flow_area",
+]
+
+#: Wall roughness inside pipe and cased hole, and in open hole [m] (seed 5).
+ROUGHNESS_CASED = 3e-4
+ROUGHNESS_OPEN = 3e-3
+
+
+@dataclass(frozen=True)
+class SurfaceEquipment:
+    """Surface-line loss coefficients [1/m^4]: ``dP = (sum of a) rho Q^2`` (seed 5).
+
+    The defaults are those of a typical top-drive rig (standpipe, rotary hose, swivel/gooseneck,
+    top-drive washpipe and quill), about 0.25 MPa at 2,500 L/min of 1.2 sg mud; replace them
+    with the rig's own (Leonov & Simonyants tabulate them by equipment size).
+    """
+
+    standpipe: float = 4.0e4
+    hose: float = 3.5e4
+    swivel: float = 2.0e4
+    kelly: float = 2.5e4
+
+    @property
+    def coefficient(self) -> float:
+        """Sum of the coefficients [1/m^4]."""
+        return self.standpipe + self.hose + self.swivel + self.kelly
+
+    def pressure_loss(self, flow_rate, density):
+        """[Pa] for flow [m^3/s] and mud density [kg/m^3]."""
+        return self.coefficient * density * np.square(flow_rate)
+
+
+def total_flow_area(nozzle_diameters) -> float:
+    """Total flow area of bit nozzles [m^2] from their diameters [m]."""
+    d = as_array("nozzle_diameters", nozzle_diameters, lo=0.0, lo_open=True, hi=0.05, unit="m")
+    return float(np.sum(math.pi / 4.0 * d * d))
+
+
+def bit_nozzle_pressure_drop(flow_rate, density, total_flow_area, discharge_coefficient=0.95):
+    """Pressure drop across the bit nozzles ``rho Q^2 / (2 C_d^2 TFA^2)`` [Pa].
+
+    Parameters
+    ----------
+    flow_rate : array_like
+        [m^3/s].
+    density : array_like
+        [kg/m^3].
+    total_flow_area : float
+        [m^2], > 0.
+    discharge_coefficient : float
+        [-], in (0, 1] (0.95 for drilling-bit nozzles).
+    """
+    q = as_array("flow_rate", flow_rate, lo=0.0, unit="m^3/s", ndim=None)
+    rho = as_array("density", density, lo=500.0, hi=3000.0, unit="kg/m^3", ndim=None)
+    a = as_scalar("total_flow_area", total_flow_area, lo=0.0, lo_open=True, unit="m^2")
+    cd = as_scalar("discharge_coefficient", discharge_coefficient, lo=0.0, hi=1.0, lo_open=True)
+    out = rho * q * q / (2.0 * cd * cd * a * a)
+    return float(out) if out.ndim == 0 else out
+
+
+def cuttings_concentration(rop, hole_diameter, flow_rate, transport_ratio=1.0):
+    """Volume fraction of cuttings in the annulus [-].
+
+    Cuttings are made at ``ROP A_hole`` and carried at ``transport_ratio`` times the mud's
+    velocity: ``phi = ROP A / (ROP A + R_t Q)`` (``R_t = 1``: no slip).
+
+    Parameters
+    ----------
+    rop : array_like
+        [m/s], >= 0.
+    hole_diameter : float
+        [m].
+    flow_rate : array_like
+        [m^3/s], > 0 when drilling.
+    transport_ratio : float
+        Cuttings velocity / mud velocity [-], in (0, 1].
+    """
+    r = as_array("rop", rop, lo=0.0, unit="m/s", ndim=None)
+    d = as_scalar("hole_diameter", hole_diameter, lo=0.0, lo_open=True, unit="m")
+    q = as_array("flow_rate", flow_rate, lo=0.0, unit="m^3/s", ndim=None)
+    rt = as_scalar("transport_ratio", transport_ratio, lo=0.0, hi=1.0, lo_open=True)
+    made = r * math.pi / 4.0 * d * d
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(made > 0, made / (made + rt * q), 0.0)
+    return float(out) if np.ndim(out) == 0 else out
+
+
+def cuttings_hydrostatic(concentration, cuttings_density, mud_density, vertical_height):
+    """Extra annular head of cuttings ``phi (rho_c - rho) g h`` [Pa] (seed 5, corrected)."""
+    phi = as_array("concentration", concentration, lo=0.0, hi=0.6, ndim=None)
+    rc = as_scalar("cuttings_density", cuttings_density, lo=1000.0, hi=5000.0, unit="kg/m^3")
+    rho = as_scalar("mud_density", mud_density, lo=500.0, hi=3000.0, unit="kg/m^3")
+    h = as_array("vertical_height", vertical_height, lo=0.0, unit="m", ndim=None)
+    out = phi * (rc - rho) * G * h
+    return float(out) if out.ndim == 0 else out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _bingham_loss_scalar(geometry_pipe, q, area, dh, length, rho, eta, tau0, k):
+    """One channel of :func:`drillsim.hydraulics.bingham._flow`, compiled (same equations)."""
+    if q <= 0.0 or length <= 0.0:
+        return 0.0, q / area, 0
+    v = q / area
+    re = rho * v * dh / eta
+    he = rho * dh * dh * tau0 / (eta * eta)
+    re_cr = 2100.0 + 7.3 * he**0.58
+    if re > re_cr:
+        c = 0.1 if geometry_pipe else 0.107
+        lam = c * (1.46 * k / dh + 100.0 / re) ** 0.25
+        tw = lam * rho * v * v / 8.0
+        return 4.0 * tw * length / dh, v, 1
+    if geometry_pipe:
+        nom = 8.0 * eta * v / dh
+        x = 4.0 / 3.0 * tau0 + nom
+        if tau0 > 0.0:
+            for _ in range(60):
+                t4 = tau0 * tau0 * tau0 * tau0
+                g = x - 4.0 / 3.0 * tau0 + t4 / (3.0 * x * x * x) - nom
+                dg = 1.0 - t4 / (x * x * x * x)
+                step = g / dg if dg != 0.0 else 0.0
+                x = max(x - step, tau0)
+                if abs(step) <= 1e-12 * x:
+                    break
+        tw = x
+    else:
+        se = tau0 * dh / (eta * v)
+        if se >= 10.0:
+            tw = tau0 / (1.0 - 4.0 / se * (math.sqrt(1.2 + 0.5 * se) - 1.0))
+        else:
+            tw = 12.0 * eta * v / dh + 1.3 * tau0
+    return 4.0 * tw * length / dh, v, 0
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _circulation_kernel(
+    q, rho, eta, tau0, length, pipe_id, pipe_od, hole, roughness, tj_od, tj_id, joint_length
+):  # pragma: no cover - compiled
+    n = length.shape[0]
+    out = np.zeros((8, n))  # pipe loss, annulus loss, tj in, tj out, v pipe, v ann, regimes
+    for i in range(n):
+        a_in = math.pi / 4.0 * pipe_id[i] * pipe_id[i]
+        a_an = math.pi / 4.0 * (hole[i] * hole[i] - pipe_od[i] * pipe_od[i])
+        dpi, vi, ri = _bingham_loss_scalar(
+            True, q, a_in, pipe_id[i], length[i], rho, eta, tau0, 3e-4
+        )
+        dpa, va, ra = _bingham_loss_scalar(
+            False, q, a_an, hole[i] - pipe_od[i], length[i], rho, eta, tau0, roughness[i]
+        )
+        out[0, i] = dpi
+        out[1, i] = dpa
+        out[4, i] = vi
+        out[5, i] = va
+        out[6, i] = ri
+        out[7, i] = ra
+        if tj_od[i] > 0.0 and length[i] > 0.0:
+            nj = length[i] / joint_length[i]
+            tjo = min(tj_od[i], 0.999 * hole[i])
+            ratio = (hole[i] ** 2 - pipe_od[i] ** 2) / (hole[i] ** 2 - tjo**2)
+            out[3, i] = nj * (ratio - 1.0) ** 2 * rho * va * va
+            if tj_id[i] < pipe_id[i]:
+                out[2, i] = nj * ((pipe_id[i] / tj_id[i]) ** 2 - 1.0) ** 2 * rho * vi * vi
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class CirculationResult:
+    """The circulating pressures for one flow rate, term by term.
+
+    Scalars [Pa]: ``string``, ``tool_joints_in``, ``annulus``, ``tool_joints_out``,
+    ``surface``, ``drive`` (motor or RSS), ``bit``, ``cuttings`` (annular cuttings head),
+    ``standpipe_pressure`` (their sum, as the standpipe gauge reads it: the string and annulus
+    hydrostatic heads balance, except for the cuttings). Per section (surface down):
+    ``md_top``, ``md_bottom`` [m], ``annular_velocity``, ``pipe_velocity`` [m/s],
+    ``annulus_regime``, ``pipe_regime``, ``annulus_loss``, ``pipe_loss`` [Pa].
+    """
+
+    flow_rate: float
+    string: float
+    tool_joints_in: float
+    annulus: float
+    tool_joints_out: float
+    surface: float
+    drive: float
+    bit: float
+    cuttings: float
+    md_top: np.ndarray
+    md_bottom: np.ndarray
+    tvd_top: np.ndarray
+    tvd_bottom: np.ndarray
+    annular_velocity: np.ndarray
+    pipe_velocity: np.ndarray
+    annulus_regime_code: np.ndarray
+    pipe_regime_code: np.ndarray
+    annulus_loss: np.ndarray
+    pipe_loss: np.ndarray
+    mud_density: float
+    cuttings_concentration: float
+    cuttings_density: float
+    terms: dict = field(default_factory=dict)
+
+    @property
+    def annulus_regime(self) -> np.ndarray:
+        """``"laminar"``, ``"turbulent"`` or ``"static"`` per section, in the annulus."""
+        return _regime_names(self.annulus_regime_code, self.annular_velocity)
+
+    @property
+    def pipe_regime(self) -> np.ndarray:
+        """``"laminar"``, ``"turbulent"`` or ``"static"`` per section, inside the string."""
+        return _regime_names(self.pipe_regime_code, self.pipe_velocity)
+
+    @property
+    def standpipe_pressure(self) -> float:
+        """[Pa]"""
+        return (
+            self.string
+            + self.tool_joints_in
+            + self.annulus
+            + self.tool_joints_out
+            + self.surface
+            + self.drive
+            + self.bit
+            + self.cuttings
+        )
+
+    def breakdown(self) -> dict[str, float]:
+        """Every term of the standpipe pressure [Pa], in flow order."""
+        return {
+            "surface equipment": self.surface,
+            "inside string": self.string,
+            "tool joints (inside)": self.tool_joints_in,
+            "motor / RSS": self.drive,
+            "bit nozzles": self.bit,
+            "annulus": self.annulus,
+            "tool joints (annulus)": self.tool_joints_out,
+            "cuttings load": self.cuttings,
+            "standpipe pressure": self.standpipe_pressure,
+        }
+
+    def annular_pressure(self, md) -> np.ndarray:
+        """Circulating annular pressure at measured depths [Pa] (hydrostatic + friction + load)."""
+        md = np.atleast_1d(np.asarray(md, dtype=float))
+        per = self.annulus_loss + self._tj_out_per
+        cum = np.concatenate([[0.0], np.cumsum(per)])
+        edges = np.concatenate([self.md_top[:1], self.md_bottom])
+        tvd_edges = np.concatenate([self.tvd_top[:1], self.tvd_bottom])
+        if np.any(md < edges[0] - 1e-9) or np.any(md > edges[-1] + 1e-9):
+            raise ValueError(f"md must be within [{edges[0]}, {edges[-1]}] m")
+        friction = np.interp(md, edges, cum)
+        tvd = np.interp(md, edges, tvd_edges)
+        extra = self.cuttings_concentration * (self.cuttings_density - self.mud_density) * G
+        return self.mud_density * G * tvd + friction + extra * tvd
+
+    def ecd(self, md) -> np.ndarray:
+        """Equivalent circulating density at measured depths [kg/m^3]."""
+        md = np.atleast_1d(np.asarray(md, dtype=float))
+        edges = np.concatenate([self.md_top[:1], self.md_bottom])
+        tvd_edges = np.concatenate([self.tvd_top[:1], self.tvd_bottom])
+        tvd = np.interp(md, edges, tvd_edges)
+        if np.any(tvd <= 0):
+            raise ValueError("ECD needs a depth below the surface (tvd > 0)")
+        return self.annular_pressure(md) / (G * tvd)
+
+    @property
+    def _tj_out_per(self) -> np.ndarray:
+        return self.terms.get("tj_out_per", np.zeros_like(self.annulus_loss))
+
+
+def _regime_names(code, velocity):
+    names = np.array([LAMINAR, TURBULENT])
+    return np.where(velocity > 0, names[code.astype(int)], STATIC)
+
+
+class CirculatingSystem:
+    """A string in a hole with its mud, bit and surface lines: SPP and ECD for any flow.
+
+    Parameters
+    ----------
+    survey : Survey
+        Well path (for TVD).
+    string : DrillString
+    wellbore : Wellbore
+    bit_depth : float
+        [m].
+    mud_density : float
+        [kg/m^3].
+    rheology : BinghamPlastic
+    nozzle_area : float
+        Total flow area of the bit [m^2].
+    surface : SurfaceEquipment
+    drive_pressure_drop : callable or float
+        Pressure drop of the motor or RSS [Pa], a constant or ``f(flow_rate) -> Pa``.
+    """
+
+    def __init__(
+        self,
+        survey: Survey,
+        string: DrillString,
+        wellbore: Wellbore,
+        bit_depth: float,
+        mud_density: float,
+        rheology: BinghamPlastic,
+        nozzle_area: float,
+        surface: SurfaceEquipment | None = None,
+        drive_pressure_drop=0.0,
+    ):
+        self.survey = survey
+        self.string = string.to_depth(bit_depth)
+        self.wellbore = wellbore
+        self.bit_depth = as_scalar("bit_depth", bit_depth, lo=0.0, lo_open=True, unit="m")
+        self.mud_density = as_scalar("mud_density", mud_density, lo=500.0, hi=3000.0, unit="kg/m^3")
+        self.rheology = rheology
+        self.nozzle_area = as_scalar("nozzle_area", nozzle_area, lo=0.0, lo_open=True, unit="m^2")
+        self.surface = surface or SurfaceEquipment()
+        self.drive_pressure_drop = drive_pressure_drop
+        self._build_sections()
+
+    def _build_sections(self):
+        bd = self.bit_depth
+        cuts = {0.0, bd}
+        cuts |= {bd - b for b in self.string.boundaries[:-1] if 0.0 < bd - b < bd}
+        cuts |= {s.bottom for s in self.wellbore.sections if 0.0 < s.bottom < bd}
+        edges = np.array(sorted(cuts))
+        top, bottom = edges[:-1], edges[1:]
+        mid = 0.5 * (top + bottom)
+        idx = np.clip(
+            np.searchsorted(self.string.boundaries, bd - mid), 0, len(self.string.components) - 1
+        )
+        comps = [self.string.components[i] for i in idx]
+        self.md_top, self.md_bottom = top, bottom
+        # The bit's own bore and junk slots belong to the nozzle pressure drop: its section
+        # carries no pipe or annular friction here.
+        is_bit = np.array([c.kind == "bit" for c in comps])
+        self.length = np.where(is_bit, 0.0, bottom - top)
+        self.pipe_od = np.array([c.od for c in comps])
+        self.pipe_id = np.array([c.id for c in comps])
+        self.tj_od = np.array([c.tool_joint_od or 0.0 for c in comps])
+        self.tj_id = np.array(
+            [(c.tool_joint_id or c.id) if c.tool_joint_od else c.id for c in comps]
+        )
+        self.joint_length = np.array([c.joint_length for c in comps])
+        self.hole = self.wellbore.diameter_at(mid)
+        cased = self.wellbore.cased_at(mid)
+        self.roughness = np.where(cased, ROUGHNESS_CASED, ROUGHNESS_OPEN)
+        s_end = float(self.survey.md[-1])
+        md_edges = np.clip(edges, self.survey.md[0], s_end)
+        tvd = self.survey.interpolate(md_edges).tvd
+        # below the last station, straight on at the last inclination
+        beyond = edges - md_edges
+        tvd = tvd + beyond * math.cos(math.radians(float(self.survey.inc[-1])))
+        self.tvd_edges = tvd
+        self.pipe_od = np.where(is_bit, 0.5 * self.hole, self.pipe_od)
+        self.pipe_id = np.where(is_bit, 0.25 * self.hole, self.pipe_id)
+        self.tj_od = np.where(is_bit, 0.0, self.tj_od)
+        if np.any(self.pipe_od >= self.hole):
+            k = int(np.flatnonzero(self.pipe_od >= self.hole)[0])
+            raise ValueError(
+                f"string od {self.pipe_od[k]} m fills the hole ({self.hole[k]} m) "
+                f"at md {mid[k]:.1f} m: no annulus to circulate through"
+            )
+
+    def solve(
+        self,
+        flow_rate: float,
+        *,
+        rop: float = 0.0,
+        cuttings_density: float = 2600.0,
+        transport_ratio: float = 1.0,
+    ) -> CirculationResult:
+        """Every circulating pressure for a flow rate [m^3/s] (and the cuttings of a ROP [m/s])."""
+        q = as_scalar("flow_rate", flow_rate, lo=0.0, hi=0.2, unit="m^3/s")
+        rho = self.mud_density
+        pv, yp = self.rheology.plastic_viscosity, self.rheology.yield_point
+        out = _circulation_kernel(
+            q,
+            rho,
+            pv,
+            yp,
+            self.length,
+            self.pipe_id,
+            self.pipe_od,
+            self.hole,
+            self.roughness,
+            self.tj_od,
+            self.tj_id,
+            self.joint_length,
+        )
+        pipe_loss, ann_loss, tj_in, tj_out, v_in, v_ann = out[:6]
+        drive = (
+            self.drive_pressure_drop(q)
+            if callable(self.drive_pressure_drop)
+            else float(self.drive_pressure_drop)
+        )
+        phi = (
+            cuttings_concentration(rop, float(self.hole[-1]), q, transport_ratio) if q > 0 else 0.0
+        )
+        tvd_bit = float(self.tvd_edges[-1])
+        cut = cuttings_hydrostatic(phi, cuttings_density, rho, max(tvd_bit, 0.0))
+        return CirculationResult(
+            flow_rate=q,
+            string=float(np.sum(pipe_loss)),
+            tool_joints_in=float(np.sum(tj_in)),
+            annulus=float(np.sum(ann_loss)),
+            tool_joints_out=float(np.sum(tj_out)),
+            surface=float(self.surface.pressure_loss(q, rho)),
+            drive=float(drive),
+            bit=bit_nozzle_pressure_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
+            cuttings=float(cut),
+            md_top=self.md_top,
+            md_bottom=self.md_bottom,
+            tvd_top=self.tvd_edges[:-1],
+            tvd_bottom=self.tvd_edges[1:],
+            annular_velocity=v_ann,
+            pipe_velocity=v_in,
+            annulus_regime_code=out[7],
+            pipe_regime_code=out[6],
+            annulus_loss=ann_loss,
+            pipe_loss=pipe_loss,
+            mud_density=rho,
+            cuttings_concentration=float(phi),
+            cuttings_density=float(cuttings_density),
+            terms={"tj_out_per": tj_out, "tj_in_per": tj_in},
+        )

@@ -1,0 +1,158 @@
+import math
+
+import numpy as np
+import pytest
+
+from drillsim.hydraulics import (
+    BinghamPlastic,
+    CirculatingSystem,
+    SurfaceEquipment,
+    bingham_annulus_pressure_loss,
+    bingham_pipe_pressure_loss,
+    bit_nozzle_pressure_drop,
+    cuttings_concentration,
+    cuttings_hydrostatic,
+    total_flow_area,
+)
+from drillsim.hydraulics.circulation import _circulation_kernel
+from drillsim.units import from_si
+from drillsim.units import parse_quantity as q
+from drillsim.wells import default_well
+
+
+def test_nozzle_drop_matches_field_formula():
+    # Bourgoyne eq. 4.88: dP [psi] = 8.311e-5 rho [ppg] Q^2 [gpm] / (C_d^2 TFA^2 [in^2]);
+    # the common "/ 12,032" form is this with C_d = 1
+    tfa_in2 = 3 * math.pi / 4 * (12 / 32) ** 2
+    field = 8.311e-5 * 11.0 * 500.0**2 / (0.95**2 * tfa_in2**2)
+    dp = bit_nozzle_pressure_drop(
+        q("500 gpm", "flow_rate"),
+        q("11 ppg", "density"),
+        total_flow_area([q("12/32 in", "diameter")] * 3),
+    )
+    # 8.311e-5 is printed to four figures: 1e-3 relative
+    assert from_si(dp, "pressure", "psi") == pytest.approx(field, rel=1e-3)
+
+
+def test_cuttings_load():
+    assert cuttings_concentration(0.0, 0.2159, 0.04) == 0.0
+    phi = cuttings_concentration(30 / 3600, 0.2159, 0.04)
+    made = 30 / 3600 * math.pi / 4 * 0.2159**2
+    assert phi == pytest.approx(made / (made + 0.04))
+    assert cuttings_hydrostatic(0.0, 2600.0, 1200.0, 2000.0) == 0.0
+    assert cuttings_hydrostatic(0.01, 2600.0, 1200.0, 2000.0) == pytest.approx(
+        0.01 * 1400 * 9.80665 * 2000
+    )
+
+
+def system():
+    w = default_well()
+    return w, CirculatingSystem(
+        w.plan.survey,
+        w.string,
+        w.wellbore,
+        w.plan.total_depth,
+        w.mud_density,
+        w.bingham,
+        total_flow_area(w.nozzle_diameters),
+        drive_pressure_drop=w.drive_pressure_drop,
+    )
+
+
+def test_breakdown_sums_and_sections_agree_with_pure_functions():
+    w, s = system()
+    r = s.solve(w.flow_rate, rop=20 / 3600)
+    br = r.breakdown()
+    parts = sum(v for k, v in br.items() if k != "standpipe pressure")
+    assert br["standpipe pressure"] == pytest.approx(parts)
+    rh = w.bingham
+    for i in np.flatnonzero(s.length > 0):
+        rough = 3e-4 if w.wellbore.cased_at([0.5 * (s.md_top[i] + s.md_bottom[i])])[0] else 3e-3
+        # the compiled kernel against the documented numpy functions: rounding only
+        assert r.annulus_loss[i] == pytest.approx(
+            bingham_annulus_pressure_loss(
+                w.flow_rate,
+                s.hole[i],
+                s.pipe_od[i],
+                s.length[i],
+                w.mud_density,
+                rh.plastic_viscosity,
+                rh.yield_point,
+                rough,
+            ),
+            rel=1e-10,
+        )
+        assert r.pipe_loss[i] == pytest.approx(
+            bingham_pipe_pressure_loss(
+                w.flow_rate,
+                s.pipe_id[i],
+                s.length[i],
+                w.mud_density,
+                rh.plastic_viscosity,
+                rh.yield_point,
+            ),
+            rel=1e-10,
+        )
+
+
+def test_kernel_agrees_with_its_python_source():
+    _, s = system()
+    args = (
+        0.035,
+        s.mud_density,
+        s.rheology.plastic_viscosity,
+        s.rheology.yield_point,
+        s.length,
+        s.pipe_id,
+        s.pipe_od,
+        s.hole,
+        s.roughness,
+        s.tj_od,
+        s.tj_id,
+        s.joint_length,
+    )
+    np.testing.assert_allclose(
+        _circulation_kernel(*args), _circulation_kernel.py_func(*args), rtol=1e-12
+    )
+
+
+def test_static_ecd_is_mud_weight_and_circulating_ecd_is_higher():
+    w, s = system()
+    still = s.solve(0.0)
+    np.testing.assert_allclose(
+        still.ecd([500.0, 2000.0, w.plan.total_depth]), w.mud_density, rtol=1e-12
+    )
+    moving = s.solve(w.flow_rate, rop=20 / 3600)
+    ecd = moving.ecd([500.0, 2000.0, w.plan.total_depth])
+    assert np.all(ecd > w.mud_density)
+    # annular friction accumulates with depth faster than TVD in this well: ECD grows
+    assert ecd[-1] > ecd[0]
+    # ECD at TD = (rho g TVD + all annular friction + cuttings) / (g TVD)
+    tvd = s.tvd_edges[-1]
+    total = (
+        w.mud_density * 9.80665 * tvd + moving.annulus + moving.tool_joints_out + moving.cuttings
+    )
+    assert ecd[-1] == pytest.approx(total / (9.80665 * tvd), rel=1e-9)
+
+
+def test_spp_rises_with_flow():
+    _w, s = system()
+    spp = [s.solve(f).standpipe_pressure for f in np.linspace(0.005, 0.05, 10)]
+    assert np.all(np.diff(spp) > 0)
+
+
+def test_surface_equipment():
+    se = SurfaceEquipment(1e5, 0.0, 0.0, 0.0)
+    assert se.pressure_loss(0.04, 1200.0) == pytest.approx(1e5 * 1200 * 0.04**2)
+
+
+def test_bad_system():
+    w = default_well()
+    with pytest.raises(ValueError, match="flow_rate"):
+        system()[1].solve(-0.01)
+    with pytest.raises(ValueError, match="nozzle_area"):
+        CirculatingSystem(
+            w.plan.survey, w.string, w.wellbore, 2000.0, 1200.0, BinghamPlastic(0.02, 7.0), 0.0
+        )
+    with pytest.raises(ValueError, match="nozzle_diameters"):
+        total_flow_area([0.0])
