@@ -360,6 +360,57 @@ def hydraulics(
         )
 
 
+@app.command("sss-map")
+def sss_map_command(
+    output: Path = typer.Option(Path("sss_map.png"), "--output", "-o", help="PNG to write."),
+    points: int = typer.Option(15, min=3, max=60, help="Grid points per axis."),
+    duration: float = typer.Option(30.0, min=5.0, max=600.0, help="Simulated s per point."),
+    threshold: float = typer.Option(0.5, min=0.05, max=5.0, help="Safe-window SSS."),
+) -> None:
+    """Stick-slip severity map (WOB x RPM) of the built-in well at TD, with its safe window."""
+    import time
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from drillsim.dynamics import BitRockFriction, lumped_model, sss_map
+    from drillsim.wells import default_well
+
+    w = default_well()
+    model = lumped_model(w.string, w.plan.total_depth, 19)
+    wob = np.linspace(25e3, 250e3, points)
+    rpm = np.linspace(30.0, 210.0, points)
+    t0 = time.perf_counter()
+    m = sss_map(
+        model,
+        wob,
+        rpm,
+        lambda x: BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0),
+        duration=duration,
+        threshold=threshold,
+    )
+    wall = time.perf_counter() - t0
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    m.plot(ax)
+    ax.set_title(
+        f"built-in well at {w.plan.total_depth:,.0f} m: stick-slip severity\n"
+        f"(safe window SSS < {threshold:g}: below and right of the black line)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    console.print(
+        f"{points} x {points} map, {duration:g} s per point, in {wall:.2f} s "
+        f"({points * points * duration / wall:,.0f}x real time); safe fraction "
+        f"{m.safe.mean():.2f}; wrote {output}"
+    )
+    sw, sr = m.nearest_safe(200e3, 60.0)
+    console.print(f"nearest safe point to 200 kN / 60 rpm: {sw / 1e3:.0f} kN / {sr:.0f} rpm")
+
+
 @app.command()
 def survey(
     path: Path = typer.Argument(..., exists=True, dir_okay=False, help="CSV or WITSML file."),

@@ -39,3 +39,24 @@ def test_convert_command():
     res = runner.invoke(app, ["convert", "10 ppg", "sg"])
     assert res.exit_code == 0 and "1.19826" in res.output
     assert runner.invoke(app, ["convert", "10 ppg", "m"]).exit_code == 2
+
+
+def test_bit_table():
+    res = runner.invoke(app, ["bit", "--units", "field"])
+    assert res.exit_code == 0, res.output
+    assert "ROP (ft/h)" in res.output and "MSE (psi)" in res.output
+
+
+def test_hydraulics_report():
+    res = runner.invoke(app, ["hydraulics"])
+    assert res.exit_code == 0, res.output
+    for text in ("standpipe pressure", "ECD at the shoe", "safe tripping speed out"):
+        assert text in res.output
+    assert runner.invoke(app, ["hydraulics", "--flow", "3 furlongs"]).exit_code != 0
+
+
+def test_sss_map_writes_a_png(tmp_path):
+    out = tmp_path / "map.png"
+    res = runner.invoke(app, ["sss-map", "-o", str(out), "--points", "3", "--duration", "5"])
+    assert res.exit_code == 0, res.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,240 @@
+"""Stick-slip severity, its spectral measure, and the SSS map with its safe window (seed 3.3).
+
+``SSS = (max bit RPM - min bit RPM) / (2 surface RPM)`` over the settled part of a run
+(seed 3.3; Cesar & Andrade 2013): 0 for steady rotation, 1 when the bit stops and peaks at twice
+the surface speed (full stick-slip), more when it peaks higher.
+
+The default safe-window threshold is 0.5: halfway to full stick-slip, the bit never stops
+(its speed stays within +/-50 % of the surface speed), which is where operators' severity scales
+put the line between mild torsional oscillation, acceptable for drilling, and stick-slip
+proper (e.g. the 0-0.5 / 0.5-1 / >1 classes of MWD stick-slip indicators). Users set it.
+
+Linear stability of steady rotation with a velocity-weakening bit (see docs/dynamics.md): for a
+bit on a spring driven at constant speed ``W``, a small disturbance grows when the friction's
+negative slope outweighs the damping, ``dT/dw (W) + c < 0``. With the exponential Stribeck law
+``T = T_k + (T_s - T_k) exp(-w / w_s)`` the critical speed is
+
+    W_c = w_s ln((T_s - T_k) / (c w_s))
+
+steady rotation is unstable (stick-slip grows from rest) below ``W_c`` and stable above it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from drillsim._validate import as_array, as_scalar
+from drillsim.dynamics.laws import RPM, ConstantSpeed, StribeckFriction
+
+__all__ = [
+    "SSSMap",
+    "sss_map",
+    "stick_slip_severity",
+    "stick_slip_spectral_energy",
+    "stribeck_critical_rpm",
+]
+
+#: Default safe-window threshold of the stick-slip severity [-] (module docstring).
+DEFAULT_THRESHOLD = 0.5
+
+
+def stick_slip_severity(bit_rpm, surface_rpm, settle: float = 0.5) -> float:
+    """Stick-slip severity ``(max - min) / (2 surface)`` of the settled part of a run [-].
+
+    Parameters
+    ----------
+    bit_rpm : array_like
+        Bit speed samples [rev/min].
+    surface_rpm : float or array_like
+        Surface speed [rev/min] (its mean over the settled part if an array), != 0.
+    settle : float
+        Fraction of the samples, from the start, discarded as transient [-], in [0, 1).
+    """
+    b = as_array("bit_rpm", bit_rpm, unit="rev/min", min_size=2)
+    settle = as_scalar("settle", settle, lo=0.0, hi=1.0, hi_open=True)
+    start = int(settle * b.size)
+    part = b[start:]
+    srf = np.asarray(surface_rpm, dtype=float)
+    s = float(np.mean(srf[start:] if srf.ndim and srf.size == b.size else srf))
+    if not math.isfinite(s) or s == 0.0:
+        raise ValueError(f"surface_rpm must be finite and non-zero, got {s!r}")
+    return float((part.max() - part.min()) / (2.0 * abs(s)))
+
+
+def stick_slip_spectral_energy(
+    bit_rpm, sample_dt: float, band=(0.1, 10.0), settle: float = 0.5
+) -> float:
+    """Energy of the bit-speed fluctuation in a frequency band [rpm^2].
+
+    The integral of the Welch power spectral density of the settled, mean-removed bit speed over
+    ``band`` [Hz] -- the variance of the bit speed carried by torsional oscillation in the
+    Drillbotics stick-slip band (0.1-10 Hz by default).
+
+    Parameters
+    ----------
+    bit_rpm : array_like
+        [rev/min], evenly sampled.
+    sample_dt : float
+        Sampling interval [s].
+    band : (float, float)
+        [Hz].
+    settle : float
+        Fraction discarded as transient [-].
+    """
+    b = as_array("bit_rpm", bit_rpm, unit="rev/min", min_size=8)
+    dt = as_scalar("sample_dt", sample_dt, lo=0.0, lo_open=True, unit="s")
+    lo, hi = (float(x) for x in band)
+    if not 0.0 <= lo < hi:
+        raise ValueError(f"band must be (low, high) with 0 <= low < high, got {band!r}")
+    part = b[int(settle * b.size) :]
+    part = part - part.mean()
+    f, pxx = signal.welch(part, fs=1.0 / dt, nperseg=min(part.size, 1024))
+    m = (f >= lo) & (f <= hi)
+    if m.sum() < 2:
+        return float(np.sum(pxx[m]) * (f[1] - f[0]))
+    return float(np.trapezoid(pxx[m], f[m]))
+
+
+def stribeck_critical_rpm(bit: StribeckFriction, damping: float) -> float:
+    """Surface speed below which steady rotation of a bit on a spring is unstable [rev/min].
+
+    ``W_c = w_s ln((T_s - T_k) / (c w_s))`` (module docstring); 0 if the damping alone
+    stabilises every speed.
+
+    Parameters
+    ----------
+    bit : StribeckFriction
+    damping : float
+        Total viscous damping acting on the bit's speed [N.m.s/rad], > 0.
+    """
+    c = as_scalar("damping", damping, lo=0.0, lo_open=True, unit="N.m.s/rad")
+    ws = bit.decay_rpm * RPM
+    drop = bit.static_torque - bit.kinetic_torque
+    arg = drop / (c * ws)
+    return max(ws * math.log(arg), 0.0) / RPM if arg > 1.0 else 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class SSSMap:
+    """Stick-slip severity over a WOB x RPM grid.
+
+    Attributes
+    ----------
+    wob : numpy.ndarray
+        [N], one per row.
+    rpm : numpy.ndarray
+        Surface speed [rev/min], one per column.
+    severity : numpy.ndarray
+        SSS [-], shape (len(wob), len(rpm)).
+    threshold : float
+        Safe-window threshold [-].
+    """
+
+    wob: np.ndarray
+    rpm: np.ndarray
+    severity: np.ndarray
+    threshold: float
+
+    @property
+    def safe(self) -> np.ndarray:
+        """True where the severity is below the threshold (the safe window)."""
+        return self.severity < self.threshold
+
+    def nearest_safe(self, wob: float, rpm: float) -> tuple[float, float]:
+        """The safe grid point nearest to a requested one, distances scaled by each axis range.
+
+        Returns (wob [N], rpm [rev/min]); raises ValueError if no point is safe.
+        """
+        if not self.safe.any():
+            raise ValueError("no point of the map is below the threshold")
+        wr = max(np.ptp(self.wob), 1e-12)
+        rr = max(np.ptp(self.rpm), 1e-12)
+        gw, gr = np.meshgrid(self.wob, self.rpm, indexing="ij")
+        d = ((gw - wob) / wr) ** 2 + ((gr - rpm) / rr) ** 2
+        d = np.where(self.safe, d, np.inf)
+        i, j = np.unravel_index(np.argmin(d), d.shape)
+        return float(self.wob[i]), float(self.rpm[j])
+
+    def plot(self, ax=None, *, wob_unit: str = "kN"):
+        """A filled contour of the severity with the safe window outlined (matplotlib)."""
+        import matplotlib.pyplot as plt
+
+        from drillsim import units
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6.4, 4.8))
+        w = units.from_si(self.wob, "force", wob_unit)
+        levels = np.linspace(0.0, max(1.5, float(np.nanmax(self.severity))), 16)
+        cs = ax.contourf(self.rpm, w, self.severity, levels=levels, cmap="RdYlBu_r")
+        ax.contour(self.rpm, w, self.severity, levels=[self.threshold], colors="k", linewidths=2.0)
+        ax.set_xlabel("surface speed [rev/min]")
+        ax.set_ylabel(f"WOB [{wob_unit}]")
+        ax.set_title(f"stick-slip severity (safe: SSS < {self.threshold:g}, black line)")
+        ax.figure.colorbar(cs, ax=ax, label="SSS [-]")
+        return ax
+
+
+def sss_map(
+    model,
+    wob,
+    rpm,
+    bit_law,
+    *,
+    duration: float = 30.0,
+    threshold: float = DEFAULT_THRESHOLD,
+    settle: float = 0.5,
+    workers: int | None = None,
+    contact_torque=0.0,
+) -> SSSMap:
+    """Stick-slip severity over a WOB x RPM grid, the points computed in parallel.
+
+    Parameters
+    ----------
+    model : TorsionalModel
+        The string at the current depth.
+    wob : array_like
+        [N].
+    rpm : array_like
+        Surface speeds [rev/min], > 0.
+    bit_law : callable
+        ``bit_law(wob) -> friction law`` (e.g. ``lambda w: BitRockFriction(w, d, 1.0, 0.5,
+        10.0)``).
+    duration : float
+        Simulated time per point [s].
+    threshold : float
+        Safe-window threshold [-] (default 0.5).
+    settle : float
+        Transient fraction discarded [-].
+    workers : int, optional
+        Threads (the compiled integrator releases the GIL); all cores by default.
+    contact_torque : float or array_like
+        Along-string contact torque per node [N.m].
+    """
+    w = as_array("wob", wob, lo=0.0, lo_open=True, unit="N")
+    r = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min")
+    threshold = as_scalar("threshold", threshold, lo=0.0, lo_open=True)
+    laws = [bit_law(x) for x in w]
+
+    def one(ij):
+        i, j = ij
+        res = model.simulate(
+            ConstantSpeed(float(r[j])),
+            laws[i],
+            duration,
+            contact_torque=contact_torque,
+            sample_dt=0.02,
+        )
+        return i, j, stick_slip_severity(res.bit_rpm, float(r[j]), settle)
+
+    sev = np.empty((w.size, r.size))
+    jobs = [(i, j) for i in range(w.size) for j in range(r.size)]
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        for i, j, s in pool.map(one, jobs):
+            sev[i, j] = s
+    return SSSMap(w, r, sev, threshold)

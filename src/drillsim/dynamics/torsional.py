@@ -1,0 +1,433 @@
+"""Torsional drill-string dynamics: lumped n-DOF string, stick-slip at the bit (seed 3.3).
+
+The string is a chain of ``n`` rotating inertias (node 0 just below the top drive, node n-1 the
+BHA and bit) joined by torsional springs; spring 0 joins the top drive to node 0 and spring i
+joins node i-1 to node i. For node i::
+
+    J_i w_i' = T_i - T_(i+1) - C_i w_i - M_i tanh(w_i / w_eps) - [T_bit]        (last node)
+    T_i      = k_i (th_(i-1) - th_i) + c_s,i (w_(i-1) - w_i)                   (spring torque)
+
+with ``C_i`` the viscous mud damping to the hole, ``c_s,i`` the structural damping of spring
+i, and ``M_i`` the Coulomb contact torque of the string on the wall (``mu N r`` from the
+torque & drag normal forces), smoothed over ``w_eps`` so that the many along-string contacts
+need no event handling. The bit's friction is exact Coulomb stick-slip (Karnopp): while the bit
+is stuck its speed is exactly 0 and the friction balances the applied torque up to the static
+torque; it breaks free when the applied torque exceeds it, and sticks again when its speed
+crosses zero with an applied torque the static friction can hold.
+
+Integration is the leapfrog (velocity Verlet) scheme: symplectic and second order for the
+elastic part, so an undamped frictionless string keeps its energy to ``O((w dt)^2)`` over any
+number of periods; speeds are held at half steps. The velocity-dependent torques of each node
+(mud damping, smoothed contact friction, the bit's friction while sliding) are evaluated at
+the integer step, the mean of the two half-step speeds, through their local linearisation: a
+trapezoidal, unconditionally stable treatment of the stiff smoothed contacts that keeps the
+scheme second order. Structural damping between nodes is explicit. With ``dt=None`` the step is
+``min(0.1 / w_max, 0.02 / w_min)`` (``w_max``, ``w_min`` the highest and lowest natural
+frequencies of the chain: the phase error of the fastest mode, and the timing of stick and slip
+within the slowest cycle), limited further only by the negative slope of a velocity-weakening
+bit (``dt <= J / (2 |dT/dw|)``).
+
+The seed's 2-DOF model (Cesar & Andrade 2013) is the case ``n = 2`` with a rigid spring 0
+(``stiffness[0] = inf``: the surface torque acts on the drill-pipe inertia directly), built by
+:func:`drillsim.dynamics.string_model.two_dof_model`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from scipy import linalg
+
+from drillsim._validate import as_array, as_scalar
+from drillsim.dynamics.laws import RPM
+
+__all__ = ["TorsionalResult", "natural_frequencies", "simulate_torsional", "stable_time_step"]
+
+
+@dataclass(frozen=True, eq=False)
+class TorsionalResult:
+    """Output of :func:`simulate_torsional`, sampled every ``sample_dt``.
+
+    Attributes
+    ----------
+    time : numpy.ndarray
+        [s].
+    bit_rpm : numpy.ndarray
+        Speed of the last node [rev/min].
+    surface_torque : numpy.ndarray
+        Torque the top drive applies to the string (spring 0) [N.m].
+    node_rpm : numpy.ndarray
+        Speed of every node, shape (nodes, samples) [rev/min].
+    node_angle : numpy.ndarray
+        Angle of every node, shape (nodes, samples) [rad].
+    top_drive_rpm : numpy.ndarray
+        [rev/min].
+    stuck_fraction : float
+        Fraction of the samples in which the bit was stuck [-].
+    dt : float
+        Integration step used [s].
+    """
+
+    time: np.ndarray
+    bit_rpm: np.ndarray
+    surface_torque: np.ndarray
+    node_rpm: np.ndarray
+    node_angle: np.ndarray
+    top_drive_rpm: np.ndarray
+    stuck_fraction: float
+    dt: float
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0):
+    # pragma: no cover - compiled; the same code runs uncompiled as _simulate_kernel.py_func
+    n = J.shape[0]
+    b = n - 1
+    n_out = n_steps // every + 1
+    t_out = np.empty(n_out)
+    bit_out = np.empty(n_out)
+    tq_out = np.empty(n_out)
+    td_out = np.empty(n_out)
+    w_out = np.empty((n, n_out))
+    th_out = np.empty((n, n_out))
+    stuck_count = 0
+    mode = int(surf[0])
+    w_set0 = surf[1]
+    kp, ki, j_td, t_lim, imp, tau_f = surf[2], surf[3], surf[4], surf[5], surf[6], surf[7]
+    bmode = int(bit[0])
+    ts, tk, ws, w_smooth = bit[1], bit[2], bit[3], bit[4]
+    rigid = not math.isfinite(K[0])
+    th = th0.copy()
+    w = w0.copy()
+    th_td = 0.0
+    w_td = w_set0 if mode == 0 else 0.0
+    e_int = 0.0
+    t_avg = 0.0
+    stuck = w[b] == 0.0 and bmode != 2
+    T = np.zeros(n + 1)  # spring torques; T[n] = 0 below the bit
+    # effective inertia of the trapezoidal damping update, and its inverse where it is fixed
+    jlin = J + 0.5 * dt * C
+    if rigid and (mode == 1 or mode == 2):
+        jlin[0] += j_td
+    inv_lin = 1.0 / jlin
+    k_out = 0
+    surface_torque = 0.0
+    for step in range(n_steps + 1):
+        t = step * dt
+        # the speeds are at half steps: the first kick is half a step, from w0 at t = 0 to
+        # w at dt / 2 (leapfrog's starting step), every later kick a full step
+        kick = 0.5 * dt if step == 0 else dt
+        # -- surface boundary ----------------------------------------------------------------
+        if mode == 0:
+            th_td = w_set0 * t
+            w_td = w_set0
+        # -- spring torques --------------------------------------------------------------------
+        for i in range(1, n):
+            T[i] = K[i] * (th[i - 1] - th[i]) + CS[i] * (w[i - 1] - w[i])
+        if mode == 3:
+            T[0] = 0.0
+        elif not rigid:
+            T[0] = K[0] * (th_td - th[0]) + CS[0] * (w_td - w[0])
+        # -- motor torque of a controlled top drive --------------------------------------------
+        tm = 0.0
+        if mode == 1 or mode == 2:
+            string_t = T[0] if not rigid else surface_torque
+            w_set = w_set0
+            if mode == 2:
+                t_avg += dt / tau_f * (string_t - t_avg)
+                w_set = w_set0 - (string_t - t_avg) / imp
+            w_meas = w_td if not rigid else w[0]
+            err = w_set - w_meas
+            tm = kp * err + ki * e_int
+            if tm > t_lim:
+                tm = t_lim
+            elif tm < -t_lim:
+                tm = -t_lim
+            else:
+                e_int += dt * err  # anti-windup: integrate only when not saturated
+        # -- record -----------------------------------------------------------------------------
+        if rigid:
+            if mode == 0:
+                surface_torque = T[1] + C[0] * w_set0 + M[0] * math.tanh(w_set0 / eps)
+            else:
+                surface_torque = tm
+        else:
+            surface_torque = T[0]
+        record = step % every == 0
+        if record:
+            # speeds live at half steps: the sample at t is the mean of the speeds before and
+            # after it (completed below, after the update), angles are at t
+            t_out[k_out] = t
+            tq_out[k_out] = surface_torque
+            half = 1.0 if step == 0 else 0.5  # at t = 0 the speeds are the initial ones
+            for i in range(n):
+                w_out[i, k_out] = half * w[i]
+                th_out[i, k_out] = th[i]
+            td_half = half * (w_td if not rigid else w[0])
+            if stuck:
+                stuck_count += 1
+        # -- nodes ------------------------------------------------------------------------------
+        start = 0
+        if rigid:
+            if mode == 0:
+                th[0] = w_set0 * (t + dt)
+                w[0] = w_set0
+                start = 1
+            elif mode == 3:
+                start = 0
+        for i in range(start, b):
+            if i == 0:
+                drive = T[0] if not rigid else tm
+            else:
+                drive = T[i]
+            f0 = C[i] * w[i]
+            if M[i] > 0.0:  # contact friction only where the string touches the wall
+                th_ = math.tanh(w[i] / eps)
+                f0 += M[i] * th_
+                inv = 1.0 / (
+                    jlin[i] - 0.5 * (dt - kick) * C[i] + 0.5 * kick * M[i] / eps * (1.0 - th_ * th_)
+                )
+            elif step == 0:
+                inv = 1.0 / (jlin[i] - 0.5 * (dt - kick) * C[i])
+            else:
+                inv = inv_lin[i]
+            w[i] += kick * (drive - T[i + 1] - f0) * inv
+            th[i] += dt * w[i]
+        if b >= start:
+            if b == 0:
+                drive = tm if rigid else T[0]
+                if rigid and mode == 0:
+                    drive = 0.0
+            else:
+                drive = T[b]
+            jb = J[b] + (j_td if (b == 0 and rigid and (mode == 1 or mode == 2)) else 0.0)
+            applied = drive - C[b] * w[b]
+            c_lin = C[b]
+            if M[b] > 0.0:
+                th_ = math.tanh(w[b] / eps)
+                applied -= M[b] * th_
+                c_lin += M[b] / eps * (1.0 - th_ * th_)
+            if bmode == 2:
+                wa = abs(w[b])
+                tw = math.tanh(w[b] / w_smooth)
+                ex = math.exp(-wa / ws)
+                g = tk + (ts - tk) * ex
+                f = tw * g
+                df = (1.0 - tw * tw) / w_smooth * g - tw * (ts - tk) / ws * ex * (
+                    1.0 if w[b] >= 0 else -1.0
+                )
+                w[b] += kick * (applied - f) / (jb + 0.5 * kick * (c_lin + df))
+            elif stuck:
+                if abs(applied) <= ts:
+                    w[b] = 0.0
+                else:
+                    stuck = False
+                    s = 1.0 if applied > 0 else -1.0
+                    f0 = ts if bmode == 1 else tk
+                    w[b] = kick * (applied - s * f0) / (jb + 0.5 * kick * c_lin)
+            else:
+                s = 1.0 if w[b] > 0 else -1.0
+                wa = abs(w[b])
+                df = 0.0
+                if bmode == 1:
+                    ex = math.exp(-wa / ws)
+                    f = tk + (ts - tk) * ex
+                    df = -(ts - tk) / ws * ex
+                else:
+                    f = tk
+                w_new = w[b] + kick * (applied - s * f) / (jb + 0.5 * kick * (c_lin + df))
+                if w_new * w[b] <= 0.0 and abs(applied) <= ts:
+                    w_new = 0.0
+                    stuck = True
+                w[b] = w_new
+            th[b] += dt * w[b]
+        # -- top drive ----------------------------------------------------------------------------
+        if (mode == 1 or mode == 2) and not rigid:
+            w_td += kick * (tm - T[0]) / j_td
+            th_td += dt * w_td
+        if record:
+            if step > 0:
+                for i in range(n):
+                    w_out[i, k_out] += 0.5 * w[i]
+                td_half += 0.5 * (w_td if not rigid else w[0])
+            bit_out[k_out] = w_out[b, k_out]
+            td_out[k_out] = td_half
+            k_out += 1
+    return t_out, bit_out, tq_out, td_out, w_out, th_out, stuck_count / n_out
+
+
+def _check_chain(inertia, stiffness, damping):
+    J = as_array("inertia", inertia, lo=0.0, lo_open=True, unit="kg.m^2", min_size=1)
+    k = np.asarray(stiffness, dtype=float)
+    if k.ndim != 1 or k.size != J.size:
+        raise ValueError(f"stiffness needs one value per spring ({J.size}), got {k.size}")
+    if np.isnan(k).any():
+        raise ValueError("stiffness must not be NaN")
+    as_array("stiffness", k[1:], lo=0.0, lo_open=True, unit="N.m/rad")
+    if not (np.isinf(k[0]) and k[0] > 0):
+        as_scalar("stiffness[0]", k[0], lo=0.0, lo_open=True, unit="N.m/rad")
+    c = as_array("damping", damping, lo=0.0, unit="N.m.s/rad", ndim=None)
+    c = np.broadcast_to(c, J.shape).astype(float) if c.ndim == 0 else c
+    if c.size != J.size:
+        raise ValueError(f"damping needs one value per node ({J.size}), got {c.size}")
+    return J, k, c
+
+
+def natural_frequencies(inertia, stiffness) -> np.ndarray:
+    """Natural frequencies of the chain with the top of spring 0 held fixed [Hz], ascending.
+
+    Solves the generalised eigenproblem ``K v = w^2 J v``. A rigid spring 0 (``inf``) holds
+    node 0 itself fixed.
+    """
+    J, k, _ = _check_chain(inertia, stiffness, 0.0)
+    n = J.size
+    kk = np.zeros((n, n))
+    for i in range(n):
+        if i == 0:
+            if np.isfinite(k[0]):
+                kk[0, 0] += k[0]
+        else:
+            kk[i - 1, i - 1] += k[i]
+            kk[i, i] += k[i]
+            kk[i - 1, i] -= k[i]
+            kk[i, i - 1] -= k[i]
+    if not np.isfinite(k[0]):
+        kk, J = kk[1:, 1:], J[1:]
+        if J.size == 0:
+            return np.array([])
+    w2 = linalg.eigh(kk, np.diag(J), eigvals_only=True)
+    return np.sqrt(np.maximum(w2, 0.0)) / (2.0 * math.pi)
+
+
+def stable_time_step(
+    inertia, stiffness, damping=0.0, *, contact_torque=0.0, contact_speed=0.1, bit=None
+) -> float:
+    """The step ``dt=None`` chooses [s] (module docstring).
+
+    ``0.1 / w_max`` for the elastic chain; the viscous and contact damping are integrated
+    implicitly (trapezoidal, linearised) and set no limit, but the negative slope of a
+    velocity-weakening bit does: ``dt <= J_bit / (2 |dT/dw|)``.
+    """
+    J, k, _c = _check_chain(inertia, stiffness, damping)
+    f = natural_frequencies(J, k)
+    w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
+    w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
+    # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at
+    # least 300 steps per period of the lowest, so that the bit's stick and slip events --
+    # located to within a step -- are timed to a fraction of a percent of the cycle
+    dt = min(0.1 / w_max, 0.02 / w_min)
+    if bit is not None and hasattr(bit, "decay_rpm"):
+        slope = (bit.static_torque - bit.kinetic_torque) / (bit.decay_rpm * RPM)
+        if slope > 0:
+            dt = min(dt, 0.5 * J[-1] / slope)
+    return dt
+
+
+def simulate_torsional(
+    inertia,
+    stiffness,
+    damping,
+    surface,
+    bit,
+    duration,
+    dt=None,
+    *,
+    structural_damping=0.0,
+    contact_torque=0.0,
+    contact_speed_rpm=1.0,
+    initial_angles=None,
+    initial_rpm=None,
+    sample_dt: float | None = 0.01,
+) -> TorsionalResult:
+    """Simulate the torsional string from rest with the surface boundary switched on at t = 0.
+
+    Parameters
+    ----------
+    inertia : array_like
+        Node inertias from the top (node 0, just below the top drive) to the bottom (BHA and
+        bit) [kg.m^2], > 0.
+    stiffness : array_like
+        One per spring [N.m/rad], > 0: spring 0 joins the top drive to node 0, spring i joins
+        node i-1 to node i. ``stiffness[0] = inf`` attaches node 0 rigidly to the top drive.
+    damping : float or array_like
+        Viscous damping of each node to the hole (mud) [N.m.s/rad], >= 0.
+    surface : ConstantSpeed, PISpeedControl, SoftTorque or FreeEnd
+    bit : CoulombFriction or StribeckFriction (BitRockFriction makes one from the WOB)
+    duration : float
+        Simulated time [s], in (0, 1e5].
+    dt : float, optional
+        Integration step [s]; chosen from the chain and the friction laws when None.
+    structural_damping : float or array_like
+        Damping of each spring [N.m.s/rad] (the seed's ``C_s = 2 xi sqrt(k J)``).
+    contact_torque : float or array_like
+        Coulomb torque of the string on the wall at each node [N.m] (``mu N r``).
+    contact_speed_rpm : float
+        Smoothing speed of the contact friction [rev/min].
+    initial_angles, initial_rpm : array_like, optional
+        Initial node angles [rad] and speeds [rev/min]; zero (rest) by default, as the seed.
+    sample_dt : float, optional
+        Output interval [s] (rounded to a multiple of ``dt``); every step if None.
+
+    Returns
+    -------
+    TorsionalResult
+        ``time`` [s], ``bit_rpm`` [rev/min], ``surface_torque`` [N.m], ``node_rpm``
+        (nodes x samples) [rev/min], and more.
+
+    Examples
+    --------
+    A stiff top drive at 60 rpm, one spring, a BHA and a sticky bit:
+
+    >>> from drillsim.dynamics import ConstantSpeed, CoulombFriction
+    >>> r = simulate_torsional([1.0, 500.0], [1e4, 1e3], [0.0, 0.0], ConstantSpeed(60.0),
+    ...                        CoulombFriction(8e3, 5e3), duration=20.0)
+    >>> bool(r.bit_rpm.min() == 0.0), bool(r.bit_rpm.max() > 2 * 60)
+    (True, True)
+    """
+    J, k, c = _check_chain(inertia, stiffness, damping)
+    n = J.size
+    duration = as_scalar("duration", duration, lo=0.0, lo_open=True, hi=1e5, unit="s")
+    cs = np.broadcast_to(
+        as_array("structural_damping", structural_damping, lo=0.0, unit="N.m.s/rad", ndim=None),
+        J.shape,
+    ).astype(float)
+    m = np.broadcast_to(
+        as_array("contact_torque", contact_torque, lo=0.0, unit="N.m", ndim=None), J.shape
+    ).astype(float)
+    eps = (
+        as_scalar("contact_speed_rpm", contact_speed_rpm, lo=0.0, lo_open=True, unit="rev/min")
+        * RPM
+    )
+    if not hasattr(surface, "_params") or not hasattr(bit, "_params"):
+        raise ValueError(
+            "surface must be a surface boundary (ConstantSpeed, PISpeedControl, "
+            "SoftTorque, FreeEnd) and bit a friction law (CoulombFriction, "
+            "StribeckFriction)"
+        )
+    sp = surface._params()
+    if np.isinf(k[0]) and sp[0] == 3.0:
+        raise ValueError("a rigid spring 0 (inf) needs a top drive, not FreeEnd")
+    if dt is None:
+        dt = stable_time_step(J, k, c, bit=bit)
+    dt = as_scalar("dt", dt, lo=0.0, lo_open=True, hi=1.0, unit="s")
+    n_steps = max(1, math.ceil(duration / dt))
+    every = 1 if sample_dt is None else max(1, round(sample_dt / dt))
+    th0 = (
+        np.zeros(n)
+        if initial_angles is None
+        else as_array("initial_angles", initial_angles, unit="rad")
+    )
+    w0 = (
+        np.zeros(n)
+        if initial_rpm is None
+        else as_array("initial_rpm", initial_rpm, unit="rev/min") * RPM
+    )
+    if th0.size != n or w0.size != n:
+        raise ValueError(f"initial_angles and initial_rpm need {n} values")
+    t, wb, tq, wtd, w, th, stuck = _simulate_kernel(
+        J, k, c, cs, m, eps, sp, bit._params(), dt, n_steps, every, th0, w0
+    )
+    return TorsionalResult(t, wb / RPM, tq, w / RPM, th, wtd / RPM, float(stuck), dt)

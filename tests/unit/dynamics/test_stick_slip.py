@@ -1,0 +1,127 @@
+import numpy as np
+import pytest
+
+from drillsim.dynamics import (
+    BitRockFriction,
+    ConstantSpeed,
+    PISpeedControl,
+    SoftTorque,
+    lumped_model,
+    sss_map,
+    stick_slip_severity,
+    stick_slip_spectral_energy,
+    two_dof_model,
+)
+from drillsim.wells import default_well
+
+
+def test_severity_of_known_traces():
+    t = np.linspace(0, 60, 6001)
+    steady = np.full_like(t, 100.0)
+    assert stick_slip_severity(steady, 100.0) == 0.0
+    full = 100.0 * (1 - np.cos(2 * np.pi * 0.2 * t))  # 0 to 200: full stick-slip
+    assert stick_slip_severity(full, 100.0) == pytest.approx(1.0, abs=1e-3)
+    # the transient before `settle` is ignored
+    spiky = steady.copy()
+    spiky[10] = 900.0
+    assert stick_slip_severity(spiky, 100.0) == 0.0
+
+
+def test_spectral_energy_of_a_sinusoid():
+    dt = 0.01
+    t = np.arange(0, 200, dt)
+    b = 120.0 + 30.0 * np.sin(2 * np.pi * 0.5 * t)
+    # a sinusoid of amplitude A carries variance A^2 / 2 = 450 rpm^2; Welch leakage <= 2 %
+    assert stick_slip_spectral_energy(b, dt) == pytest.approx(450.0, rel=0.02)
+    # outside the band, nothing
+    slow = 120.0 + 30.0 * np.sin(2 * np.pi * 0.02 * t)
+    assert stick_slip_spectral_energy(slow, dt) < 0.05 * 450.0
+
+
+def test_bad_severity_input():
+    with pytest.raises(ValueError, match="surface_rpm"):
+        stick_slip_severity([1.0, 2.0], 0.0)
+    with pytest.raises(ValueError, match="band"):
+        stick_slip_spectral_energy(np.ones(100), 0.01, band=(5.0, 1.0))
+
+
+def well_model():
+    w = default_well()
+    return w, lumped_model(w.string, w.plan.total_depth, 19)
+
+
+def test_sss_map_window_and_nearest_safe_point():
+    w, model = well_model()
+    wob = np.array([50e3, 150e3, 250e3])
+    rpm = np.array([40.0, 120.0, 200.0])
+    m = sss_map(
+        model, wob, rpm, lambda x: BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0), duration=30.0
+    )
+    # stick-slip where the field finds it: low RPM and high WOB; smooth at high RPM, low WOB
+    assert m.severity[2, 0] > 1.0 and m.severity[0, 2] < 0.1
+    assert m.severity[2, 0] > m.severity[0, 0] and m.severity[2, 0] > m.severity[2, 2]
+    sw, sr = m.nearest_safe(250e3, 40.0)
+    assert m.safe[list(wob).index(sw), list(rpm).index(sr)]
+    assert m.threshold == 0.5
+
+
+def test_soft_torque_mitigates_stick_slip():
+    w, model = well_model()
+    bit = BitRockFriction(200e3, w.bit_diameter, 1.0, 0.6, 30.0)
+    # the same string with a compliant top drive (spring 0) under PI, then soft torque
+    stiff_td = dict(
+        inertia=np.concatenate([[model.inertia[0] + 1.0], model.inertia[1:]]),
+        stiffness=np.concatenate([[5e5], model.stiffness[1:]]),
+    )
+    from drillsim.dynamics import simulate_torsional
+
+    pipe = w.string.components[-1]
+    # the drill pipe's characteristic torsional impedance I_p sqrt(G rho), ~300 N.m.s/rad
+    z = pipe.polar_moment * np.sqrt(pipe.material.shear_modulus * pipe.material.density)
+    pi = simulate_torsional(
+        stiff_td["inertia"],
+        stiff_td["stiffness"],
+        model.damping,
+        PISpeedControl(80.0, 5e4, 5e4, 200.0, 6e4),
+        bit,
+        90.0,
+        structural_damping=model.structural_damping,
+    )
+    soft = simulate_torsional(
+        stiff_td["inertia"],
+        stiff_td["stiffness"],
+        model.damping,
+        SoftTorque(80.0, 5e4, 5e4, 200.0, 6e4, z),
+        bit,
+        90.0,
+        structural_damping=model.structural_damping,
+    )
+    s_pi = stick_slip_severity(pi.bit_rpm, 80.0)
+    s_soft = stick_slip_severity(soft.bit_rpm, 80.0)
+    assert s_pi > 0.8
+    # an impedance-matched top drive absorbs the torsional wave: stick-slip is gone
+    assert s_soft < 0.1
+
+
+def test_seed_two_dof_gives_stick_slip_like_figure_3_5():
+    w = default_well()
+    m = two_dof_model(w.string, w.plan.total_depth)
+    # the seed's structure: rigid surface connection, k = G I / L, Cs = 2 xi sqrt(k J1)
+    assert np.isinf(m.stiffness[0])
+    assert m.structural_damping[1] == pytest.approx(
+        2 * 0.02 * np.sqrt(m.stiffness[1] * m.inertia[0])
+    )
+    r = m.simulate(
+        ConstantSpeed(60.0), BitRockFriction(100e3, w.bit_diameter, 1.0, 0.6, 30.0), 60.0
+    )
+    # figure 3.5: the bit stops, then overshoots to well above the surface speed, periodically
+    late = r.bit_rpm[r.time > 20.0]
+    assert late.min() == 0.0 and late.max() > 1.5 * 60.0
+    assert r.surface_torque.max() > 0
+
+
+def test_models_need_a_positive_element_count():
+    w = default_well()
+    with pytest.raises(ValueError, match="n_elements"):
+        lumped_model(w.string, 3000.0, 0)
+    assert ConstantSpeed(60.0).rpm == 60.0
