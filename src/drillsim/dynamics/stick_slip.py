@@ -190,7 +190,7 @@ def sss_map(
     threshold: float = DEFAULT_THRESHOLD,
     settle: float = 0.5,
     workers: int | None = None,
-    contact_torque=0.0,
+    contact_torque=None,
 ) -> SSSMap:
     """Stick-slip severity over a WOB x RPM grid, the points computed in parallel.
 
@@ -213,23 +213,19 @@ def sss_map(
         Transient fraction discarded [-].
     workers : int, optional
         Threads (the compiled integrator releases the GIL); all cores by default.
-    contact_torque : float or array_like
-        Along-string contact torque per node [N.m].
+    contact_torque : float or array_like, optional
+        Along-string contact torque per node [N.m]; the model's own (``with_contact``) if None.
     """
     w = as_array("wob", wob, lo=0.0, lo_open=True, unit="N")
     r = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min")
     threshold = as_scalar("threshold", threshold, lo=0.0, lo_open=True)
     laws = [bit_law(x) for x in w]
 
+    extra = {} if contact_torque is None else {"contact_torque": contact_torque}
+
     def one(ij):
         i, j = ij
-        res = model.simulate(
-            ConstantSpeed(float(r[j])),
-            laws[i],
-            duration,
-            contact_torque=contact_torque,
-            sample_dt=0.02,
-        )
+        res = model.simulate(ConstantSpeed(float(r[j])), laws[i], duration, sample_dt=0.02, **extra)
         return i, j, stick_slip_severity(res.bit_rpm, float(r[j]), settle)
 
     sev = np.empty((w.size, r.size))

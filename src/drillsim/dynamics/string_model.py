@@ -39,15 +39,35 @@ class TorsionalModel:
     damping: np.ndarray
     structural_damping: np.ndarray
     depth: np.ndarray
+    contact_torque: np.ndarray | None = None
 
     @property
     def n_nodes(self) -> int:
         return int(self.inertia.size)
 
+    def with_contact(self, torque_drag_result) -> TorsionalModel:
+        """The same chain with the wall's contact torque from a rotating T&D result.
+
+        Each course's friction torque ``mu N r`` -- the torque increment of the soft-string
+        result between its two stations -- goes to the node nearest the course's middle, so
+        that the chain carries, in sum, the off-bottom rotating torque of the T&D model.
+        """
+        md = np.asarray(torque_drag_result.md)
+        inc = -np.diff(np.asarray(torque_drag_result.torque))  # torque grows upwards
+        mid = 0.5 * (md[1:] + md[:-1])
+        node = np.abs(mid[:, None] - self.depth[None, :]).argmin(axis=1)
+        m = np.zeros_like(self.inertia)
+        np.add.at(m, node, np.maximum(inc, 0.0))
+        return TorsionalModel(
+            self.inertia, self.stiffness, self.damping, self.structural_damping, self.depth, m
+        )
+
     def simulate(self, surface, bit, duration, dt=None, **kwargs):
-        """:func:`~drillsim.dynamics.simulate_torsional` on this chain."""
+        """:func:`~drillsim.dynamics.simulate_torsional` on this chain (with its contacts)."""
         from drillsim.dynamics.torsional import simulate_torsional
 
+        if self.contact_torque is not None and "contact_torque" not in kwargs:
+            kwargs["contact_torque"] = self.contact_torque
         return simulate_torsional(
             self.inertia,
             self.stiffness,

@@ -125,3 +125,20 @@ def test_models_need_a_positive_element_count():
     with pytest.raises(ValueError, match="n_elements"):
         lumped_model(w.string, 3000.0, 0)
     assert ConstantSpeed(60.0).rpm == 60.0
+
+
+def test_contact_torque_from_torque_and_drag():
+    from drillsim.mechanics import StringModel
+
+    w, model = well_model()
+    td = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density).loads(
+        w.plan.total_depth, "rotating"
+    )
+    m = model.with_contact(td)
+    # the nodes carry, in sum, the soft-string off-bottom torque
+    assert m.contact_torque.sum() == pytest.approx(td.surface_torque, rel=1e-9)
+    # rotating against the wall at constant speed, the surface torque carries that friction
+    r = m.simulate(ConstantSpeed(100.0), BitRockFriction(1.0, w.bit_diameter, 0.0, 0.0, 1.0), 30.0)
+    viscous = float(np.sum(model.damping)) * 100.0 * 2 * np.pi / 60
+    # settled: contact + mud damping, within the smoothing of the contacts (1 rpm of 100)
+    assert np.mean(r.surface_torque[-200:]) == pytest.approx(td.surface_torque + viscous, rel=0.02)
