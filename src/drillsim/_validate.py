@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-__all__ = ["as_array", "as_scalar", "per_course", "require_increasing"]
+__all__ = ["as_array", "as_scalar", "per_course", "require_increasing", "scalar_or_array"]
 
 
 def _describe(values: np.ndarray) -> str:
@@ -147,3 +147,9 @@ def require_increasing(name: str, values: np.ndarray, *, strict: bool = True) ->
             f"{name} must be {word}; element {i + 1} ({values[i + 1]!r}) does not exceed "
             f"element {i} ({values[i]!r})"
         )
+
+
+def scalar_or_array(x):
+    """A 0-d result as a Python float, anything else as the array it is."""
+    x = np.asarray(x)
+    return float(x) if x.ndim == 0 else x

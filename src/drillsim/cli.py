@@ -35,6 +35,32 @@ def _u(kind, system):
     )
 
 
+_SURVEY_COLUMNS = (
+    ("MD", "md", "length", 1),
+    ("Inc", "inc", "angle", 2),
+    ("Azi", "azi", "angle", 2),
+    ("TVD", "tvd", "length", 1),
+    ("North", "north", "length", 1),
+    ("East", "east", "length", 1),
+    ("DLS", "dls", "dls", 2),
+)
+
+
+def _survey_table(title, survey, system) -> Table:
+    """A survey as a table in a unit system, units in the headers."""
+    t = Table(title=title)
+    for label, _, kind, _ in _SURVEY_COLUMNS:
+        t.add_column(f"{label} ({_u(kind, system)})", justify="right")
+    for i in range(len(survey)):
+        t.add_row(
+            *(
+                _fmt(getattr(survey, attr)[i], kind, system, digits)
+                for _, attr, kind, digits in _SURVEY_COLUMNS
+            )
+        )
+    return t
+
+
 @app.command()
 def run(
     well: str = typer.Argument("default", help="Built-in well name."),
@@ -88,34 +114,8 @@ def run(
         )
     console.print(plan)
 
-    st = Table(title="Survey (every 300 m)")
-    for c, k in (
-        ("MD", "length"),
-        ("Inc", "angle"),
-        ("Azi", "angle"),
-        ("TVD", "length"),
-        ("North", "length"),
-        ("East", "length"),
-        ("DLS", "dls"),
-    ):
-        st.add_column(f"{c} ({_u(k, sysu)})", justify="right")
     pts = s.interpolate(np.append(np.arange(0.0, s.md[-1], 300.0), s.md[-1]))
-    for i in range(len(pts)):
-        st.add_row(
-            *(
-                _fmt(v, k, sysu, d)
-                for v, k, d in (
-                    (pts.md[i], "length", 1),
-                    (pts.inc[i], "angle", 2),
-                    (pts.azi[i], "angle", 2),
-                    (pts.tvd[i], "length", 1),
-                    (pts.north[i], "length", 1),
-                    (pts.east[i], "length", 1),
-                    (pts.dls[i], "dls", 2),
-                )
-            )
-        )
-    console.print(st)
+    console.print(_survey_table("Survey (every 300 m)", pts, sysu))
 
     model = StringModel(s, w.string, w.wellbore, w.mud_density)
     td = w.plan.total_depth
@@ -429,33 +429,7 @@ def survey(
     except ValueError as exc:
         console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
         raise typer.Exit(2) from None
-    t = Table(title=sv.name)
-    for c, k in (
-        ("MD", "length"),
-        ("Inc", "angle"),
-        ("Azi", "angle"),
-        ("TVD", "length"),
-        ("North", "length"),
-        ("East", "length"),
-        ("DLS", "dls"),
-    ):
-        t.add_column(f"{c} ({_u(k, unit_system)})", justify="right")
-    for i in range(len(sv)):
-        t.add_row(
-            *(
-                _fmt(v, k, unit_system, 2)
-                for v, k in (
-                    (sv.md[i], "length"),
-                    (sv.inc[i], "angle"),
-                    (sv.azi[i], "angle"),
-                    (sv.tvd[i], "length"),
-                    (sv.north[i], "length"),
-                    (sv.east[i], "length"),
-                    (sv.dls[i], "dls"),
-                )
-            )
-        )
-    console.print(t)
+    console.print(_survey_table(sv.name, sv, unit_system))
 
 
 @app.command()

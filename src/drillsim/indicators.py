@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from drillsim._validate import as_array
+from drillsim._validate import as_array, scalar_or_array
 
 __all__ = [
     "depth_of_cut",
@@ -20,11 +18,6 @@ __all__ = [
     "mechanical_specific_energy",
     "mse_ds_ratio",
 ]
-
-
-def _out(x):
-    x = np.asarray(x)
-    return float(x) if x.ndim == 0 else x
 
 
 def _bit_area(bit_diameter):
@@ -72,7 +65,7 @@ def mechanical_specific_energy(wob, rpm, tob, rop, bit_diameter):
     n = as_array("rpm", rpm, lo=0.0, unit="rev/min", ndim=None)
     t = as_array("tob", tob, lo=0.0, unit="N.m", ndim=None)
     r = as_array("rop", rop, lo=0.0, lo_open=True, unit="m/s", ndim=None)
-    return _out(w / area + 2.0 * math.pi * (n / 60.0) * t / (area * r))
+    return scalar_or_array(w / area + 2.0 * math.pi * (n / 60.0) * t / (area * r))
 
 
 def depth_of_cut(rop, rpm):
@@ -87,7 +80,7 @@ def depth_of_cut(rop, rpm):
     """
     r = as_array("rop", rop, lo=0.0, unit="m/s", ndim=None)
     n = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min", ndim=None)
-    return _out(r / (n / 60.0))
+    return scalar_or_array(r / (n / 60.0))
 
 
 def drilling_strength(wob, doc, bit_diameter):
@@ -105,18 +98,18 @@ def drilling_strength(wob, doc, bit_diameter):
     _, d = _bit_area(bit_diameter)
     w = as_array("wob", wob, lo=0.0, unit="N", ndim=None)
     c = as_array("doc", doc, lo=0.0, lo_open=True, unit="m/rev", ndim=None)
-    return _out(w / (c * d))
+    return scalar_or_array(w / (c * d))
 
 
 def mse_ds_ratio(mse, ds):
     """``MSE / DS`` [-]: proportional to TOB / WOB, an apparent bit friction (seed 7.7)."""
     m = as_array("mse", mse, lo=0.0, unit="Pa", ndim=None)
     s = as_array("ds", ds, lo=0.0, lo_open=True, unit="Pa", ndim=None)
-    return _out(m / s)
+    return scalar_or_array(m / s)
 
 
 def mechanical_efficiency(ccs, mse):
     """Mechanical efficiency ``eta = CCS / MSE`` [-] (seed 7.7): 1 means no energy wasted."""
     c = as_array("ccs", ccs, lo=0.0, unit="Pa", ndim=None)
     m = as_array("mse", mse, lo=0.0, lo_open=True, unit="Pa", ndim=None)
-    return _out(c / m)
+    return scalar_or_array(c / m)

@@ -28,7 +28,7 @@ def test_survey_command(tmp_path):
     p = tmp_path / "s.csv"
     p.write_text("md,inc,azi\n0,0,0\n300,10,90\n")
     res = runner.invoke(app, ["survey", str(p)])
-    assert res.exit_code == 0 and "300.00" in res.output
+    assert res.exit_code == 0 and "300.0" in res.output and "10.00" in res.output
     bad = tmp_path / "b.csv"
     bad.write_text("md,inc\n0,0\n")
     res = runner.invoke(app, ["survey", str(bad)])

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillsim import units
-from drillsim._validate import as_array, as_scalar
+from drillsim._validate import as_array, as_scalar, scalar_or_array
 
 __all__ = [
     "DrillboticsBitResult",
@@ -32,11 +32,6 @@ _IN = 0.0254
 _PSI = units.convert(1.0, "psi", "Pa")
 _FT_PER_H = 0.3048 / 3600.0  # [m/s]
 _FT_LBF = units.convert(1.0, "ft*lbf", "N*m")
-
-
-def _out(x):
-    x = np.asarray(x)
-    return float(x) if x.ndim == 0 else x
 
 
 @dataclass(frozen=True)
@@ -118,7 +113,9 @@ def drillbotics_bit_model(
     tob = d * mu * w / 36.0 * _FT_LBF
     lateral = scf * fs * n / (d * c) * _FT_PER_H
     rop, lateral, tob = np.broadcast_arrays(rop, lateral, tob)
-    return DrillboticsBitResult(_out(rop), _out(lateral), _out(tob))
+    return DrillboticsBitResult(
+        scalar_or_array(rop), scalar_or_array(lateral), scalar_or_array(tob)
+    )
 
 
 def pessier_torque(wob, rpm, ucs, bit_diameter, friction, k=0.0):
@@ -158,7 +155,7 @@ def pessier_torque(wob, rpm, ucs, bit_diameter, friction, k=0.0):
         cut = k * u / n
     else:
         cut = 0.0 * u
-    return _out(d / 3.0 * mu * w + cut)
+    return scalar_or_array(d / 3.0 * mu * w + cut)
 
 
 def motor_bit_torque(differential_pressure, max_torque, max_differential_pressure):
@@ -181,7 +178,7 @@ def motor_bit_torque(differential_pressure, max_torque, max_differential_pressur
     p = as_scalar(
         "max_differential_pressure", max_differential_pressure, lo=0.0, lo_open=True, unit="Pa"
     )
-    return _out(t / p * dp)
+    return scalar_or_array(t / p * dp)
 
 
 def mse_rop(
@@ -253,7 +250,7 @@ def mse_rop(
             "wob must be below A CCS / efficiency (the thrust that alone would crush the rock); "
             f"got wob up to {np.max(w):.4g} N against {np.min(area * c / eta):.4g} N"
         )
-    return _out(wf * (2.0 * math.pi * n / 60.0 * t + beta * dp * q) / denom)
+    return scalar_or_array(wf * (2.0 * math.pi * n / 60.0 * t + beta * dp * q) / denom)
 
 
 def aggressivity_rop(
@@ -305,7 +302,7 @@ def aggressivity_rop(
     curv = as_scalar("curv", curv, lo=0.0, hi=5.0, lo_open=True)
     ff = as_array("flow_factor", flow_factor, lo=0.5, hi=1.0, ndim=None)
     g = 1.0 - np.exp(-((w / u) ** curv) * 12.0 / (d**2.5 * 0.4 * tl))
-    return _out(ff * c * ag * n * tl * g * _FT_PER_H)
+    return scalar_or_array(ff * c * ag * n * tl * g * _FT_PER_H)
 
 
 def bit_wear_increment(rpm, wob, ucs, footage, wear_coefficient, c1=1.0, c2=1.0):
@@ -356,7 +353,7 @@ def wear_function(dull_grade, m=1.0):
     """
     g = as_array("dull_grade", dull_grade, lo=0.0, hi=8.0, ndim=None)
     m = as_scalar("m", m, lo=0.0, lo_open=True)
-    return _out(1.0 - (g / 8.0) ** m)
+    return scalar_or_array(1.0 - (g / 8.0) ** m)
 
 
 def worn_bit_torque(tob, dull_grade, rt, rp):
@@ -378,4 +375,4 @@ def worn_bit_torque(tob, dull_grade, rt, rp):
     g = as_array("dull_grade", dull_grade, lo=0.0, hi=8.0, ndim=None)
     rt = as_scalar("rt", rt, lo=-1.0, hi=1.0)
     rp = as_scalar("rp", rp, lo=0.0, lo_open=True)
-    return _out(t * (1.0 + rt * (g / 8.0) ** rp))
+    return scalar_or_array(t * (1.0 + rt * (g / 8.0) ** rp))

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from drillsim._validate import as_array, as_scalar
+from drillsim._validate import as_array, as_scalar, scalar_or_array
 
 __all__ = ["bit_walk", "cutting_structure_walk", "torsional_windup"]
 
@@ -68,7 +68,7 @@ def cutting_structure_walk(cone_depth, outer_height, bit_diameter, back_rake, fr
         * (1.0 / (c * c + d * d / 16.0) + 1.0 / (g * g + d * d / 16.0))
         / (np.sqrt(t * t / 4.0 * (c + g) ** 2 + (g - c) ** 2))
     )
-    return _f(alpha), _f(bs)
+    return scalar_or_array(alpha), scalar_or_array(bs)
 
 
 def bit_walk(
@@ -132,7 +132,7 @@ def bit_walk(
             )
         )
     )
-    return _f(alpha), _f(bs)
+    return scalar_or_array(alpha), scalar_or_array(bs)
 
 
 def torsional_windup(torque, length, shear_modulus, polar_moment):
@@ -166,8 +166,3 @@ def torsional_windup(torque, length, shear_modulus, polar_moment):
     G = as_array("shear_modulus", shear_modulus, lo=0.0, lo_open=True, unit="Pa", ndim=None)
     J = as_array("polar_moment", polar_moment, lo=0.0, lo_open=True, unit="m^4", ndim=None)
     return float(np.degrees(np.sum(t * L / (G * J))))
-
-
-def _f(x):
-    x = np.asarray(x)
-    return float(x) if x.ndim == 0 else x

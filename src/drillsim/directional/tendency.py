@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drillsim._validate import as_array
+from drillsim._validate import as_array, scalar_or_array
 
 __all__ = [
     "bent_motor_build_rate",
@@ -21,11 +21,6 @@ __all__ = [
 ]
 
 _PER_30M = 30.0
-
-
-def _f(x):
-    x = np.asarray(x)
-    return float(x) if x.ndim == 0 else x
 
 
 def bent_motor_build_rate(bend_angle, bit_to_bend, bend_to_stabilizer):
@@ -53,7 +48,7 @@ def bent_motor_build_rate(bend_angle, bit_to_bend, bend_to_stabilizer):
     l1 = as_array(
         "bend_to_stabilizer", bend_to_stabilizer, lo=0.0, lo_open=True, unit="m", ndim=None
     )
-    return _f(2.0 * th / (l1 + l2) * _PER_30M)
+    return scalar_or_array(2.0 * th / (l1 + l2) * _PER_30M)
 
 
 def push_the_bit_dls(offset, pad_to_bit):
@@ -70,7 +65,7 @@ def push_the_bit_dls(offset, pad_to_bit):
     d = as_array("pad_to_bit", pad_to_bit, lo=0.0, lo_open=True, unit="m", ndim=None)
     if np.any(os_ >= d):
         raise ValueError("offset must be smaller than pad_to_bit")
-    return _f(np.degrees(os_ / d**2) * _PER_30M)
+    return scalar_or_array(np.degrees(os_ / d**2) * _PER_30M)
 
 
 def push_the_bit_max_dls(stabilizer_od, tool_od, bit_od, span):
@@ -99,7 +94,7 @@ def push_the_bit_max_dls(stabilizer_od, tool_od, bit_od, span):
     a_ = (s - t) / 2.0
     b_ = (b - t) / 2.0
     r = (b_**2 + (b_ * d / (a_ + b_)) ** 2) / (2.0 * b_)
-    return _f(np.degrees(1.0 / r) * _PER_30M)
+    return scalar_or_array(np.degrees(1.0 / r) * _PER_30M)
 
 
 def rss_tilt(offset, pad_to_stabilizer):
@@ -108,7 +103,7 @@ def rss_tilt(offset, pad_to_stabilizer):
     d = as_array("pad_to_stabilizer", pad_to_stabilizer, lo=0.0, lo_open=True, unit="m", ndim=None)
     if np.any(os_ >= d):
         raise ValueError("offset must be smaller than pad_to_stabilizer")
-    return _f(np.degrees(np.arcsin(os_ / d)))
+    return scalar_or_array(np.degrees(np.arcsin(os_ / d)))
 
 
 def push_the_bit_side_force(pad_force, pad_to_bit, pad_to_stabilizer):
@@ -121,7 +116,7 @@ def push_the_bit_side_force(pad_force, pad_to_bit, pad_to_stabilizer):
     d23 = as_array(
         "pad_to_stabilizer", pad_to_stabilizer, lo=0.0, lo_open=True, unit="m", ndim=None
     )
-    return _f(d23 / (d12 + d23) * f2)
+    return scalar_or_array(d23 / (d12 + d23) * f2)
 
 
 def point_the_bit_dls(deflection, eccentric_to_stabilizer):
@@ -143,7 +138,7 @@ def point_the_bit_dls(deflection, eccentric_to_stabilizer):
         unit="m",
         ndim=None,
     )
-    return _f(th / d * _PER_30M)
+    return scalar_or_array(th / d * _PER_30M)
 
 
 def point_the_bit_side_force(eccentric_force, bit_to_stabilizer, eccentric_to_stabilizer):
@@ -160,4 +155,4 @@ def point_the_bit_side_force(eccentric_force, bit_to_stabilizer, eccentric_to_st
         unit="m",
         ndim=None,
     )
-    return _f(d23 / d12 * f3)
+    return scalar_or_array(d23 / d12 * f3)

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drillsim._validate import as_array
+from drillsim._validate import as_array, scalar_or_array
 
 __all__ = [
     "BinghamFlow",
@@ -180,11 +180,6 @@ def _flow(geometry, flow_rate, area, dh, length, density, pv, yp, roughness):
     return BinghamFlow(dp, regime, v, re, re_cr, he, se, beta, lam, tw, dh)
 
 
-def _out(x):
-    x = np.asarray(x)
-    return float(x) if x.ndim == 0 else x
-
-
 def bingham_pipe_flow(
     flow_rate, inner_diameter, length, density, plastic_viscosity, yield_point, roughness=3e-4
 ) -> BinghamFlow:
@@ -246,7 +241,7 @@ def bingham_pipe_pressure_loss(
     >>> round(dp / 6894.757)
     1654
     """
-    return _out(
+    return scalar_or_array(
         bingham_pipe_flow(
             flow_rate, inner_diameter, length, density, plastic_viscosity, yield_point, roughness
         ).pressure_loss
@@ -319,7 +314,7 @@ def bingham_annulus_pressure_loss(
     float or numpy.ndarray
         [Pa]; the seed's equations (module docstring), unchanged.
     """
-    return _out(
+    return scalar_or_array(
         bingham_annulus_flow(
             flow_rate,
             hole_diameter,

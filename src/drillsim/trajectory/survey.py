@@ -106,16 +106,31 @@ def minimum_curvature_reference(md, inc, azi):
     return half * s[:, 2], half * s[:, 0], half * s[:, 1], beta
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _course_factors(nd2, ns2):  # pragma: no cover - compiled
+    """Ratio factor and dogleg [rad] of a course from ``|t2 - t1|^2`` and ``|t2 + t1|^2``.
+
+    With ``x = tan(beta/2)`` the ratio factor is ``RF = x / atan(x)``; below x = 1e-2 its
+    series in x^2 is exact to rounding (next term x^10 / 11 < 1e-20), which spares the atan of
+    every nearly straight course.
+    """
+    x2 = nd2 / ns2
+    if x2 < 1e-4:
+        # atan(x)/x = 1 - x^2/3 + x^4/5 - x^6/7 + x^8/9
+        ratio = 1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0 + x2 / 9.0)))
+        return 1.0 / ratio, 2.0 * math.sqrt(x2) * ratio
+    x = math.sqrt(x2)
+    beta = 2.0 * math.atan(x)
+    return 2.0 * x / beta, beta
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - compiled
     """One pass: input checks, positions, DLS [deg/30 m] and wrapped azimuth.
 
     ``status`` is 0 when all is well, 1 when an input is out of range (the caller then runs
     the detailed numpy checks for the message), ``k + 2`` when stations k-1 and k point in
-    opposite directions. With ``x = tan(beta/2) = |t2 - t1| / |t2 + t1|`` and
-    ``|t2 - t1|^2 + |t2 + t1|^2 = 4`` the ratio factor is ``RF = x / atan(x)``; below
-    x = 1e-2 its series in x^2 is exact to rounding (next term x^10 / 11 < 1e-20), which
-    spares the atan of every nearly straight course.
+    opposite directions. ``|t2 + t1|^2 = 4 - |t2 - t1|^2`` for unit tangents.
     """
     n = md.shape[0]
     tvd = np.empty(n)
@@ -150,16 +165,7 @@ def _mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - c
         ns2 = 4.0 - nd2
         if ns2 < 1e-12:
             return tvd, north, east, dls, azw, k + 2
-        x2 = nd2 / ns2
-        if x2 < 1e-4:
-            # atan(x)/x = 1 - x^2/3 + x^4/5 - x^6/7 + x^8/9
-            ratio = 1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0 + x2 / 9.0)))
-            rf = 1.0 / ratio
-            beta = 2.0 * math.sqrt(x2) * ratio
-        else:
-            x = math.sqrt(x2)
-            beta = 2.0 * math.atan(x)
-            rf = 2.0 * x / beta
+        rf, beta = _course_factors(nd2, ns2)
         ds = md[k] - md[k - 1]
         h = 0.5 * ds * rf
         tvd[k] = tvd[k - 1] + h * (bz + az)
@@ -215,15 +221,7 @@ def _mincurve_kernel_parallel(md, inc, azi, tvd0, north0, east0):  # pragma: no 
         if ns2 < 1e-12:
             opposite = min(opposite, k)
             ns2 = 1e-12
-        x2 = nd2 / ns2
-        if x2 < 1e-4:
-            ratio = 1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0 + x2 / 9.0)))
-            rf = 1.0 / ratio
-            beta = 2.0 * math.sqrt(x2) * ratio
-        else:
-            x = math.sqrt(x2)
-            beta = 2.0 * math.atan(x)
-            rf = 2.0 * x / beta
+        rf, beta = _course_factors(nd2, ns2)
         ds = md[k] - md[k - 1]
         h = 0.5 * ds * rf
         tvd[k] = h * (bz + az)
