@@ -62,13 +62,13 @@ def _survey_table(title, survey, system) -> Table:
 
 
 @app.command()
-def run(
+def analyse(
     well: str = typer.Argument("default", help="Built-in well name."),
     unit_system: str = typer.Option("metric", "--units", help=_SYSTEM_HELP),
     wob: str = typer.Option("150 kN", help="Weight on bit for the on-bottom cases."),
     tob: str = typer.Option("8 kN.m", help="Torque on bit while drilling."),
 ) -> None:
-    """Analyse a built-in well: plan, survey, torque & drag and buckling at TD."""
+    """Engineering analysis of the built-in well: plan, survey, torque & drag, buckling at TD."""
     from drillsim.mechanics import StringModel
     from drillsim.wells import default_well
 
@@ -445,6 +445,261 @@ def convert(
         console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
         raise typer.Exit(2) from None
     console.print(f"{quantity} = {out:.6g} {to}")
+
+
+scenario_app = typer.Typer(help="Scenarios: list, show, validate, schema.", no_args_is_help=True)
+app.add_typer(scenario_app, name="scenario")
+
+
+@scenario_app.command("list")
+def scenario_list() -> None:
+    """The built-in scenarios."""
+    from drillsim.scenario import builtin_names, load_scenario
+
+    t = Table(title="Built-in scenarios")
+    t.add_column("name")
+    t.add_column("description")
+    for name in builtin_names():
+        t.add_row(name, load_scenario(name).description)
+    console.print(t)
+
+
+@scenario_app.command("show")
+def scenario_show(name: str = typer.Argument(..., help="A built-in scenario.")) -> None:
+    """Print a built-in scenario as YAML, to copy and edit."""
+    from drillsim.scenario import ScenarioError, scenario_yaml
+
+    try:
+        typer.echo(scenario_yaml(name), nl=False)
+    except ScenarioError as exc:
+        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
+        raise typer.Exit(2) from None
+
+
+@scenario_app.command("schema")
+def scenario_schema() -> None:
+    """Print the JSON Schema of the scenario format."""
+    import json
+
+    from drillsim.scenario import scenario_json_schema
+
+    typer.echo(json.dumps(scenario_json_schema(), indent=2))
+
+
+def _load_or_exit(source: str):
+    from drillsim.scenario import ScenarioError, load_scenario
+
+    try:
+        return load_scenario(source)
+    except ScenarioError as exc:
+        err = Console(stderr=True)
+        err.print(f"[red]{len(exc.errors)} error(s) in {exc.source}:[/red]", soft_wrap=True)
+        for path, msg in exc.errors:
+            err.print(f"  {path}: {msg}", soft_wrap=True, markup=False)
+        raise typer.Exit(2) from None
+
+
+@scenario_app.command("validate")
+def scenario_validate(source: str = typer.Argument(..., help="A scenario file or name.")) -> None:
+    """Check a scenario; list every error with its path, allowed range and unit."""
+    sc = _load_or_exit(source)
+    console.print(f"{source}: valid scenario '{sc.name}' (schema version {sc.version})")
+
+
+_STORE = typer.Option(Path("drillsim-runs"), "--store", help="Folder of the run store.")
+
+
+@app.command()
+def run(
+    scenario: str = typer.Argument("default", help="A built-in scenario or a scenario file."),
+    store: Path = _STORE,
+    realtime: float = typer.Option(
+        None, "--realtime", min=0.01, help="Run at X times the wall clock (1 = live)."
+    ),
+    summary_json: Path = typer.Option(None, "--summary-json", help="Write the summary here."),
+    exports: bool = typer.Option(True, help="Write CSV log, survey and HTML report after."),
+) -> None:
+    """Drill a scenario to TD in simulated time, recording everything in the run store."""
+    import json
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from drillsim.engine import run_scenario
+
+    sc = _load_or_exit(scenario)
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn(
+            "{task.fields[depth]:>7.1f} m  ROP {task.fields[rop]:5.1f} m/h  t {task.fields[simt]}"
+        ),
+        TimeRemainingColumn(),
+        console=console,
+        transient=False,
+    ) as bar:
+        task = None
+
+        def progress(sim, m):
+            nonlocal task
+            if task is None:
+                task = bar.add_task(
+                    sc.name, total=sim.total_depth - sim.start_md, depth=0.0, rop=0.0, simt="0 h"
+                )
+            bar.update(
+                task,
+                completed=m.hole_depth - sim.start_md,
+                depth=m.hole_depth,
+                rop=m.rop * 3600.0,
+                simt=f"{m.time / 3600:.1f} h",
+            )
+
+        result = run_scenario(
+            sc if scenario != sc.name else scenario, store, realtime=realtime, progress=progress
+        )
+    summ = result.summary
+    if exports:
+        from drillsim.io.exports import definitive_survey, export_log
+        from drillsim.report import write_report
+        from drillsim.store import RunStore
+
+        rs = RunStore(store)
+        out = Path(store) / f"run-{result.run_id}"
+        out.mkdir(exist_ok=True)
+        export_log(rs, result.run_id, "csv", out / "log.csv")
+        definitive_survey(rs, result.run_id).to_csv(
+            out / "survey.csv", index=False, float_format="%.3f"
+        )
+        write_report(rs, result.run_id, out / "report.html")
+        rs.close()
+        summ["outputs"] = str(out)
+    t = Table(title=f"Run {result.run_id}: {sc.name}")
+    t.add_column("figure")
+    t.add_column("value", justify="right")
+    for k in (
+        "td_reached",
+        "final_md_m",
+        "simulated_time_s",
+        "wall_time_s",
+        "realtime_factor",
+        "average_rop_m_per_h",
+        "limit_violations",
+        "events",
+    ):
+        t.add_row(k, str(summ[k]))
+    for tg in summ["targets"]:
+        t.add_row(f"miss distance {tg['name']} [m]", f"{tg['miss_distance_m']:.2f}")
+    console.print(t)
+    if exports:
+        console.print(f"log, survey and report in {summ['outputs']}")
+    if summary_json is not None:
+        summary_json.write_text(json.dumps(summ, indent=2))
+
+
+@app.command()
+def runs(
+    store: Path = _STORE,
+    as_json: bool = typer.Option(False, "--json", help="Machine-readable output."),
+) -> None:
+    """The runs in a store with their state (finished / interrupted / running)."""
+    import json
+
+    from drillsim.store import RunStore
+
+    rs = RunStore(store)
+    rows = rs.runs()
+    rs.close()
+    if as_json:
+        typer.echo(
+            json.dumps(
+                [
+                    {
+                        k: r[k]
+                        for k in (
+                            "run_id",
+                            "scenario",
+                            "state",
+                            "started_utc",
+                            "ended_utc",
+                            "samples",
+                            "simulated_time_s",
+                        )
+                    }
+                    for r in rows
+                ],
+                indent=2,
+            )
+        )
+        return
+    t = Table(title=f"Runs in {store}")
+    for c in ("id", "scenario", "state", "started (UTC)", "simulated [h]", "samples"):
+        t.add_column(c)
+    for r in rows:
+        t.add_row(
+            str(r["run_id"]),
+            r["scenario"],
+            r["state"],
+            r["started_utc"],
+            f"{r['simulated_time_s'] / 3600:.2f}",
+            str(r["samples"]),
+        )
+    console.print(t)
+
+
+def _open_run(store, run_id):
+    from drillsim.store import RunStore
+
+    rs = RunStore(store)
+    try:
+        rs.run(run_id)
+    except ValueError as exc:
+        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
+        raise typer.Exit(2) from None
+    return rs
+
+
+@app.command()
+def export(
+    run_id: int = typer.Argument(..., metavar="RUN"),
+    store: Path = _STORE,
+    fmt: str = typer.Option("csv", "--format", help="csv, parquet, las or survey."),
+    output: Path = typer.Option(None, "-o", "--output", help="File to write."),
+) -> None:
+    """Export a run's log (CSV, Parquet, LAS 2.0) or its definitive survey."""
+    from drillsim.io.exports import definitive_survey, export_log
+
+    if fmt not in ("csv", "parquet", "las", "survey"):
+        raise typer.BadParameter(f"{fmt!r}; use csv, parquet, las or survey", param_hint="--format")
+    rs = _open_run(store, run_id)
+    suffix = {"csv": "csv", "parquet": "parquet", "las": "las", "survey": "csv"}[fmt]
+    out = output or Path(f"run-{run_id}-{'survey' if fmt == 'survey' else 'log'}.{suffix}")
+    if fmt == "survey":
+        df = definitive_survey(rs, run_id)
+        with out.open("w") as fh:
+            info = rs.run(run_id)
+            fh.write(
+                f"# definitive survey, run {run_id} ({info['scenario']}), minimum "
+                "curvature, extrapolated to the bit\n"
+            )
+            df.to_csv(fh, index=False, float_format="%.3f")
+    else:
+        export_log(rs, run_id, fmt, out)
+    rs.close()
+    console.print(f"wrote {out}")
+
+
+@app.command()
+def report(
+    run_id: int = typer.Argument(..., metavar="RUN"),
+    store: Path = _STORE,
+    output: Path = typer.Option(None, "-o", "--output", help="HTML file to write."),
+) -> None:
+    """Write the self-contained HTML end-of-well report of a run."""
+    from drillsim.report import write_report
+
+    rs = _open_run(store, run_id)
+    out = write_report(rs, run_id, output or Path(f"run-{run_id}-report.html"))
+    rs.close()
+    console.print(f"wrote {out}")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -340,7 +340,26 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
     try:
         return float(convert(value, unit, target))
     except UnitError as exc:
+        weight = _as_weight(value, unit, kind)
+        if weight is not None:
+            return weight
         raise UnitError(f"{kind} {text!r}: {exc}") from None
+
+
+#: Standard gravity [m/s^2]: a weight given in mass units (the rig's "12 t" of WOB, a pipe's
+#: "29.8 kg/m") is the force of that mass under it.
+STANDARD_GRAVITY = 9.80665
+_WEIGHT_KINDS = {"force": "kg", "linear_weight": "kg/m"}
+
+
+def _as_weight(value: float, unit: str, kind: str) -> float | None:
+    mass_unit = _WEIGHT_KINDS.get(kind)
+    if mass_unit is None:
+        return None
+    try:
+        return float(convert(value, unit, mass_unit)) * STANDARD_GRAVITY
+    except UnitError:
+        return None
 
 
 def unit_for(kind: str, system: str = "si") -> str:

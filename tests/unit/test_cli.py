@@ -5,22 +5,22 @@ from drillsim.cli import app
 runner = CliRunner()
 
 
-def test_run_default_well():
-    res = runner.invoke(app, ["run"])
+def test_analyse_default_well():
+    res = runner.invoke(app, ["analyse"])
     assert res.exit_code == 0, res.output
     for text in ("Plan sections", "Torque & drag at TD", "pickup", "max WOB"):
         assert text in res.output
 
 
-def test_run_field_units():
-    res = runner.invoke(app, ["run", "--units", "field"])
+def test_analyse_field_units():
+    res = runner.invoke(app, ["analyse", "--units", "field"])
     assert res.exit_code == 0
     assert "klbf" in res.output and "ft" in res.output
 
 
-def test_run_rejects_bad_unit_system_and_well():
-    assert runner.invoke(app, ["run", "--units", "cubits"]).exit_code != 0
-    res = runner.invoke(app, ["run", "nowhere"])
+def test_analyse_rejects_bad_unit_system_and_well():
+    assert runner.invoke(app, ["analyse", "--units", "cubits"]).exit_code != 0
+    res = runner.invoke(app, ["analyse", "nowhere"])
     assert res.exit_code != 0 and "unknown well" in res.output
 
 

@@ -26,6 +26,8 @@ from drillsim import units
         ("8 1/2 in", "diameter", 8.5 * 0.0254),
         ("13/32 in", "diameter", 13 / 32 * 0.0254),
         ("9 5/8 in", "diameter", 9.625 * 0.0254),
+        ("12 t", "force", 12e3 * 9.80665),
+        ("29.8 kg/m", "linear_weight", 29.8 * 9.80665),
     ],
 )
 def test_parse_quantity_matches_nist_factors(text, kind, expected):

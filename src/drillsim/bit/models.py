@@ -43,6 +43,19 @@ class DrillboticsBitResult:
     tob: float | np.ndarray
 
 
+def _drillbotics_field(mu, wob_lbf, rpm, eff, d_in, ccs_psi):
+    """The DSATS equations in their field units; ROP returned in m/s, TOB in N.m."""
+    rop = 13.33 * rpm * mu * wob_lbf * eff / (d_in * ccs_psi) * _FT_PER_H
+    tob = d_in * mu * wob_lbf / 36.0 * _FT_LBF
+    return rop, tob
+
+
+def drillbotics_si(mu, wob, rpm, efficiency, bit_diameter, ccs):
+    """:func:`drillbotics_bit_model` without argument checks, for a caller that has checked
+    them (the simulator's per-step call): ``mu`` [-], SI in, (ROP [m/s], TOB [N.m]) out."""
+    return _drillbotics_field(mu, wob / _LBF, rpm, efficiency, bit_diameter / _IN, ccs / _PSI)
+
+
 def drillbotics_bit_model(
     formation_aggressiveness,
     bit_aggressiveness,
@@ -108,9 +121,7 @@ def drillbotics_bit_model(
     c = as_array("ccs", ccs, lo=0.0, lo_open=True, unit="Pa", ndim=None) / _PSI
     fs = as_array("side_force", side_force, lo=0.0, unit="N", ndim=None) / _LBF
     scf = as_array("side_cutting_factor", side_cutting_factor, lo=0.0, ndim=None)
-    mu = fa * ba
-    rop = 13.33 * n * mu * w * eff / (d * c) * _FT_PER_H
-    tob = d * mu * w / 36.0 * _FT_LBF
+    rop, tob = _drillbotics_field(fa * ba, w, n, eff, d, c)
     lateral = scf * fs * n / (d * c) * _FT_PER_H
     rop, lateral, tob = np.broadcast_arrays(rop, lateral, tob)
     return DrillboticsBitResult(

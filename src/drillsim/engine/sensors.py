@@ -1,0 +1,47 @@
+"""Sensors: what the rig and the MWD report of the downhole truth -- late, noisy, biased."""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+__all__ = ["Sensor"]
+
+
+class Sensor:
+    """One channel: ``reading(t) = truth(t - delay) + bias + N(0, noise)``.
+
+    Parameters
+    ----------
+    noise : float
+        Standard deviation of the white measurement noise [channel unit].
+    bias : float
+        Constant offset [channel unit].
+    delay : float
+        Transport or processing delay [s].
+    rng : numpy.random.Generator
+        The run's seeded generator (runs are reproducible).
+    """
+
+    __slots__ = ("_buf", "bias", "delay", "noise", "rng")
+
+    def __init__(self, noise: float, bias: float, delay: float, rng: np.random.Generator):
+        self.noise = float(noise)
+        self.bias = float(bias)
+        self.delay = float(delay)
+        self.rng = rng
+        self._buf: deque = deque()
+
+    def read(self, t: float, truth: float) -> float:
+        """Feed the truth at time ``t`` [s] and return the reading at ``t``."""
+        if self.delay > 0.0:
+            self._buf.append((t, truth))
+            while len(self._buf) > 1 and self._buf[1][0] <= t - self.delay:
+                self._buf.popleft()
+            value = self._buf[0][1]
+        else:
+            value = truth
+        if self.noise > 0.0:
+            value = value + self.noise * float(self.rng.standard_normal())
+        return value + self.bias

@@ -1,0 +1,764 @@
+"""The drilling simulator: one control interface, ``reset()`` then ``step(setpoints)``.
+
+A step is a short list of named stages (``STAGES``): read the setpoints, let the rig equipment
+deliver what it can, load the string (torque & drag, buckling), circulate (hydraulics, ECD),
+cut rock (bit-rock, motor, stick-slip), extend the hole from the bit, read the sensors. The
+run loop (:mod:`drillsim.engine.run`) records what the step returns.
+
+Truth and readings are kept apart: the downhole truth (WOB, TOB, bit RPM, motor dP, the hole's
+real path) comes from the models; what a controller sees are the sensor readings -- surface
+channels with noise, bias and delay, MWD inclination/azimuth from a sensor behind the bit, and
+surveys taken at connections, late and noisy. Every controller, the built-in driller included,
+sees only :class:`Measurements`.
+
+Connections are made by the rig crew, not by the controller: when a stand has been drilled
+down the simulator runs pick-up, pumps-off, slips (make-up), pumps-on, survey (when one is
+due) and back-to-bottom, each a rig-state of its own, and ignores setpoints meanwhile.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from drillsim.bit.models import drillbotics_si
+from drillsim.bit.motor import MudMotor
+from drillsim.bit.rock import confined_compressive_strength
+from drillsim.directional.tendency import bent_motor_build_rate, push_the_bit_dls
+from drillsim.drillstring import Component, DrillString, G
+from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
+from drillsim.dynamics.laws import ConstantSpeed
+from drillsim.dynamics.string_model import MUD_DAMPING
+from drillsim.engine.equipment import Drawworks, MudPumps, TopDrive
+from drillsim.engine.sensors import Sensor
+from drillsim.hydraulics import BinghamPlastic, CirculatingSystem, total_flow_area
+from drillsim.mechanics.sheaves import deadline_hookload
+from drillsim.mechanics.string_loads import StringModel
+from drillsim.mechanics.torque_drag import MODES, _geometry_kernel, _td_kernel
+from drillsim.scenario import Scenario, load_scenario
+from drillsim.trajectory import Survey, Target, TieIn, minimum_curvature, plan_trajectory
+from drillsim.wellbore import HoleSection, Wellbore
+
+__all__ = ["RIG_STATES", "STAGES", "Measurements", "Setpoints", "Simulator"]
+
+STAGES = (
+    "read_setpoints",
+    "equipment",
+    "string_mechanics",
+    "hydraulics",
+    "bit_rock",
+    "hole_extension",
+    "sensors",
+)
+
+#: Rig-state channel codes.
+RIG_STATES = {
+    1: "rotating",
+    2: "sliding",
+    3: "off_bottom",
+    4: "connection_pick_up",
+    5: "connection_pumps_off",
+    6: "connection_slips",
+    7: "connection_pumps_on",
+    8: "survey",
+    9: "connection_to_bottom",
+    10: "finished",
+}
+_CONNECTION = ("pick_up", "pumps_off", "slips", "pumps_on", "survey", "to_bottom")
+_CONN_CODE = {"pick_up": 4, "pumps_off": 5, "slips": 6, "pumps_on": 7, "survey": 8, "to_bottom": 9}
+_PICK_UP = 3.0  # the bit is lifted this far off bottom for a connection [m]
+_RSS_DROP = 2.4e6  # pressure drop across the RSS [Pa] (350 psi)
+_BUCKET = 5.0  # the string geometry and hydraulics are rebuilt every this much new hole [m]
+
+
+@dataclass
+class Setpoints:
+    """What a controller asks for, in SI (rotary speed in rev/min, angles in degrees).
+
+    Attributes
+    ----------
+    wob : float
+        Weight on bit [N].
+    rpm : float
+        Top-drive speed [rev/min].
+    flow_rate : float
+        Pump rate [m^3/s].
+    rop_max : float
+        Largest rate of penetration the autodriller may drill at [m/s].
+    toolface : float
+        Steering toolface from the high side [deg].
+    steering_ratio : float
+        RSS: fraction of the time the pads push at the toolface [-]; bent motor: 1 to slide
+        at the toolface, 0 to rotate.
+    on_bottom : bool
+        Drill (True) or hold the bit off bottom (False).
+    """
+
+    wob: float = 0.0
+    rpm: float = 0.0
+    flow_rate: float = 0.0
+    rop_max: float = 0.05
+    toolface: float = 0.0
+    steering_ratio: float = 0.0
+    on_bottom: bool = True
+
+
+@dataclass
+class Measurements:
+    """What the rig's sensors and the MWD report at one time (readings, not truth).
+
+    Surface readings [SI]: ``hookload`` (deadline sensor, through the sheaves), ``surface_torque``
+    [N.m], ``surface_rpm`` [rev/min], ``spp`` [Pa], ``flow_in`` and ``flow_out`` [m^3/s],
+    ``block_position`` [m], ``bit_depth`` and ``hole_depth`` [m], ``rop`` [m/s], ``wob`` (the
+    surface estimate: off-bottom minus on-bottom hookload) [N]. Downhole (MWD, delayed, at
+    ``mwd_depth``): ``mwd_inc``, ``mwd_azi``, ``mwd_toolface`` [deg], ``mwd_bit_rpm``
+    [rev/min]. ``surveys``: new survey stations this step, ``(md, inc, azi, accepted)``.
+    ``rig_state`` (a :data:`RIG_STATES` code), ``time`` [s], ``done``.
+    """
+
+    time: float
+    rig_state: int
+    hookload: float
+    surface_torque: float
+    surface_rpm: float
+    spp: float
+    flow_in: float
+    flow_out: float
+    block_position: float
+    bit_depth: float
+    hole_depth: float
+    rop: float
+    wob: float
+    mwd_depth: float
+    mwd_inc: float
+    mwd_azi: float
+    mwd_toolface: float
+    mwd_bit_rpm: float
+    surveys: list = field(default_factory=list)
+    clipped: tuple = ()
+    done: bool = False
+
+
+def _tangent(inc, azi):
+    i, a = math.radians(inc), math.radians(azi)
+    return np.array([math.sin(i) * math.cos(a), math.sin(i) * math.sin(a), math.cos(i)])
+
+
+def _inc_azi(t):
+    inc = math.degrees(math.acos(max(-1.0, min(1.0, t[2]))))
+    azi = math.degrees(math.atan2(t[1], t[0])) % 360.0
+    return inc, azi
+
+
+def _frames(t):
+    horiz = math.hypot(t[0], t[1])
+    if horiz < 1e-9:
+        return np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    h = np.array([t[0] * t[2] / horiz, t[1] * t[2] / horiz, -horiz])
+    r = np.array([t[1] * h[2] - t[2] * h[1], t[2] * h[0] - t[0] * h[2], t[0] * h[1] - t[1] * h[0]])
+    return h, r
+
+
+class Simulator:
+    """A drilling rig, string and rock in simulated time.
+
+    Parameters
+    ----------
+    scenario : Scenario or str
+        A validated scenario, a built-in name or a file.
+    """
+
+    def __init__(self, scenario):
+        self.scenario: Scenario = load_scenario(scenario)
+        sc = self.scenario
+        w = sc.well
+        self.targets = tuple(Target(t.tvd, t.north, t.east, t.radius, t.name) for t in w.targets)
+        ti = w.tie_in
+        self.plan = plan_trajectory(
+            TieIn(ti.md, ti.tvd, ti.north, ti.east, ti.inc, ti.azi),
+            self.targets,
+            w.dls_max,
+            hold_before=w.kickoff_md,
+            hold_after=w.hold_after,
+            step=10.0,
+            name=f"{sc.name} plan",
+        )
+        self.total_depth = self.plan.total_depth
+        self.wellbore = Wellbore(
+            tuple(
+                HoleSection(
+                    s.top,
+                    s.bottom if i < len(sc.hole) - 1 else max(s.bottom, self.total_depth + 100.0),
+                    s.diameter,
+                    s.cased,
+                    s.friction,
+                    s.name,
+                )
+                for i, s in enumerate(sc.hole)
+            )
+        )
+        self.start_md = max((s.bottom for s in sc.hole if s.cased), default=0.0)
+        if self.start_md >= self.total_depth:
+            raise ValueError("the deepest casing shoe is below the planned TD: nothing to drill")
+        self.string = DrillString(
+            tuple(
+                Component(
+                    "drill_pipe"
+                    if c.kind == "drill_pipe"
+                    else ("bit" if c.kind == "bit" else "bha"),
+                    c.od,
+                    c.id,
+                    c.length,
+                    c.linear_weight,
+                    c.tool_joint_od,
+                    c.tool_joint_id,
+                    c.tool_joint_length,
+                    name=c.name or c.kind,
+                )
+                for c in sc.drill_string.components
+            )
+        )
+        bha = sc.drill_string.bha
+        self.is_motor = bha.type == "bent_motor"
+        if self.is_motor:
+            self.motor = MudMotor(
+                bha.rev_per_volume,
+                bha.max_flow,
+                bha.max_dp,
+                bha.max_torque,
+                bha.stall_dp,
+                bha.wear_per_hour,
+                bha.bend_angle,
+            )
+            self.dls_max = bent_motor_build_rate(
+                bha.bend_angle, bha.bit_to_bend, bha.bend_to_stabilizer
+            )
+        else:
+            self.motor = None
+            self.dls_max = push_the_bit_dls(bha.pad_offset, bha.pad_to_bit)
+        self.toolface_lag = bha.toolface_lag
+        fann = sc.mud.fann
+        self.rheology = BinghamPlastic.from_fann(fann[600.0], fann[300.0])
+        self.nozzle_area = total_flow_area(sc.bit.nozzles)
+        r = sc.rig
+        self.drawworks = Drawworks(
+            r.drawworks.max_hookload,
+            r.drawworks.max_block_speed,
+            r.drawworks.max_power,
+            r.drawworks.lines,
+            r.drawworks.sheave_efficiency,
+            r.drawworks.travelling_weight,
+        )
+        self.top_drive = TopDrive(
+            r.top_drive.max_rpm, r.top_drive.max_torque, r.top_drive.base_rpm, r.top_drive.inertia
+        )
+        self.pumps = MudPumps(r.pumps.max_pressure, r.pumps.max_flow, r.pumps.max_power)
+        self.dt = sc.simulation.dt
+        self.reset()
+
+    # -- set-up -------------------------------------------------------------------------------
+    def reset(self) -> Measurements:
+        """Start (again) at the casing shoe, at rest, off bottom. Returns the first readings."""
+        sc = self.scenario
+        self.rng = np.random.default_rng(sc.simulation.seed)
+        s = sc.sensors
+
+        def sensor(c):
+            return Sensor(c.noise, c.bias, c.delay, self.rng)
+
+        self.sensors = {
+            "hookload": sensor(s.hookload),
+            "torque": sensor(s.torque),
+            "rpm": sensor(s.rpm),
+            "spp": sensor(s.spp),
+            "flow_in": sensor(s.flow),
+            "flow_out": sensor(s.flow),
+            "block": sensor(s.block_position),
+            "mwd_inc": Sensor(s.inc_noise, 0.0, s.mwd_delay, self.rng),
+            "mwd_azi": Sensor(s.azi_noise, 0.0, s.mwd_delay, self.rng),
+            "mwd_tf": Sensor(2.0, 0.0, s.mwd_delay, self.rng),
+            "mwd_rpm": Sensor(1.0, 0.0, s.mwd_delay, self.rng),
+        }
+        plan_md = self.plan.survey.md
+        md = np.append(plan_md[plan_md < self.start_md], self.start_md)
+        above = self.plan.survey.interpolate(md)
+        self.st_md = list(above.md)
+        self.st_inc = list(above.inc)
+        self.st_azi = list(above.azi)
+        self.pos = np.array([above.north[-1], above.east[-1], above.tvd[-1]])
+        self.st_pos = [np.array(p) for p in zip(above.north, above.east, above.tvd, strict=True)]
+        self.tangent = _tangent(above.inc[-1], above.azi[-1])
+        self.t = 0.0
+        self.hole_depth = self.start_md
+        self.bit_depth = self.start_md - _PICK_UP
+        self.rig_state = 3
+        self.stand_start = self.start_md
+        self.last_survey_md = self.start_md - s.survey_interval
+        self.connection: list | None = None
+        self.toolface = 0.0
+        self.dull = 0.0
+        self.motor_hours = 0.0
+        self.wob = 0.0
+        self.rpm = 0.0
+        self.flow = 0.0
+        self.rop = 0.0
+        self.tob = 0.0
+        self.motor_dp = 0.0
+        self.motor_rpm = 0.0
+        self.sss = 0.0
+        self.truth: dict = {}
+        self.survey_log: list = []
+        self.pending_surveys: list = []
+        self.events: list = []
+        self._bucket = None
+        self._sss_cache: dict = {}
+        self.done = False
+        self._last_meas = None
+        return self.step(Setpoints(on_bottom=False))
+
+    def _drilled_survey(self) -> Survey:
+        return minimum_curvature(
+            np.array(self.st_md),
+            np.array(self.st_inc),
+            np.array(self.st_azi),
+            name=f"{self.scenario.name} drilled",
+        )
+
+    def _refresh(self):
+        """Rebuild the string geometry and the circulating system for the current hole."""
+        key = int(self.hole_depth // _BUCKET)
+        if key == self._bucket:
+            return
+        self._bucket = key
+        sv = self._drilled_survey()
+        self.drilled = sv
+        depth = self.hole_depth
+        self.string_model = StringModel(
+            sv, self.string, self.wellbore, self.scenario.mud.density, max_course=30.0
+        )
+        self.geometry = self.string_model.geometry(depth)
+        g = self.geometry
+        # the soft-string geometry of this hole, computed once per bucket (the kernels of
+        # drillsim.mechanics.torque_drag; the per-step call skips the argument checks)
+        self._td_geom = (g.md, *_geometry_kernel(g.inc, g.azi))
+        self._td_props = (g.buoyed_weight, g.friction, g.radius)
+        mode = "sliding" if self.is_motor else "drilling"
+        self.max_wob = self.string_model.max_wob(depth, mode, wob_cap=1.0e6)
+        drive = self.motor_dp_fn if self.is_motor else _RSS_DROP
+        self.circulation = CirculatingSystem(
+            sv,
+            self.string,
+            self.wellbore,
+            depth,
+            self.scenario.mud.density,
+            self.rheology,
+            self.nozzle_area,
+            drive_pressure_drop=drive,
+        )
+        self.tvd_bit = float(sv.tvd[-1])
+        self.formation = self._formation_at(self.tvd_bit)
+        self.torsion = lumped_model(self.string, depth, 12)
+
+    def motor_dp_fn(self, q):
+        """Motor pressure drop [Pa]: no-load loss (8 % of rated) plus the load's."""
+        return 0.08 * self.motor.max_dp * (q / self.motor.max_flow) ** 2 + self.motor_dp
+
+    def _formation_at(self, tvd):
+        current = self.scenario.formations[0]
+        for f in self.scenario.formations:
+            if f.top_tvd <= tvd:
+                current = f
+        return current
+
+    def _roadmap_limits(self, md):
+        step = self.scenario.roadmap[0]
+        for r in self.scenario.roadmap:
+            if r.from_md <= md:
+                step = r
+        return step
+
+    def _severity(self, wob, rpm):
+        """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid)."""
+        if rpm <= 0 or wob <= 0:
+            return 0.0
+        key = (self._bucket // 6, self.formation.name, round(wob / 10e3), round(rpm / 10.0))
+        if key not in self._sss_cache:
+            law = BitRockFriction(
+                max(key[2], 0.5) * 10e3,
+                self.scenario.bit.diameter,
+                self.formation.aggressiveness * self.scenario.bit.aggressiveness * 1.6,
+                self.formation.aggressiveness * self.scenario.bit.aggressiveness,
+                30.0,
+            )
+            r = self.torsion.simulate(
+                ConstantSpeed(max(key[3], 1) * 10.0), law, 30.0, sample_dt=0.05
+            )
+            self._sss_cache[key] = stick_slip_severity(r.bit_rpm, max(key[3], 1) * 10.0)
+        return self._sss_cache[key]
+
+    # -- the step ----------------------------------------------------------------------------
+    def step(self, sp: Setpoints) -> Measurements:
+        """Advance one physics step with the controller's setpoints; return the readings."""
+        if self.done:
+            return self._last_meas
+        dt = self.dt
+        self._refresh()
+        clipped = []
+        # read_setpoints: the rig crew owns the string during a connection
+        if (
+            self.connection is None
+            and self.hole_depth - self.stand_start >= self.scenario.rig.drawworks.stand_length
+            and self.bit_depth >= self.hole_depth
+        ):
+            self._start_connection()
+        if self.connection is not None:
+            sp = self._connection_setpoints(sp)
+        limits = self._roadmap_limits(self.hole_depth)
+        # equipment: what the top drive, pumps and drawworks can deliver
+        rpm, c = self.top_drive.limit_rpm(
+            sp.rpm if not (self.is_motor and sp.steering_ratio >= 0.5) else 0.0
+        )
+        if limits.rpm_max is not None and rpm > limits.rpm_max:
+            rpm, c = limits.rpm_max, True
+        if c:
+            clipped.append("rpm")
+        wob_cap = self.max_wob if limits.wob_max is None else min(self.max_wob, limits.wob_max)
+        wob_req = max(sp.wob, 0.0) if (sp.on_bottom and self.connection is None) else 0.0
+        if wob_req > wob_cap:
+            wob_req = wob_cap
+            clipped.append("wob")
+        req = min(max(sp.flow_rate, 0.0), 0.2)
+        circ = self.circulation.solve(req, rop=self.rop)
+        spp_req = circ.standpipe_pressure
+        pumps = self.pumps
+        if (
+            spp_req <= pumps.max_pressure
+            and spp_req * req <= pumps.max_power
+            and req <= pumps.max_flow
+        ):
+            flow = req
+        else:
+            flow, _ = self.pumps.limit_flow(
+                req, lambda q: self.circulation.solve(q, rop=self.rop).standpipe_pressure
+            )
+            circ = self.circulation.solve(flow, rop=self.rop)
+            clipped.append("flow")
+        self.rpm = rpm
+        self.flow = flow
+        # string_mechanics: first-order WOB transfer (the drill-off response of the string)
+        on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and wob_req > 0
+        tau = 20.0
+        target_wob = wob_req if on_bottom else 0.0
+        self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / tau))
+        sliding = self.is_motor and sp.steering_ratio >= 0.5
+        # bit_rock
+        f = self.formation
+        bit = self.scenario.bit
+        # bottomhole circulating pressure: head + annular friction + cuttings load
+        p_bottom = (
+            self.scenario.mud.density * G * self.tvd_bit
+            + circ.annulus
+            + circ.tool_joints_out
+            + circ.cuttings
+        )
+        dp_over = max(p_bottom - f.pore_gradient * G * self.tvd_bit, 0.0)
+        ccs = confined_compressive_strength(f.ucs, f.friction_angle, float(dp_over))
+        motor_rpm = 0.0
+        if self.is_motor and flow > 0:
+            self.motor_dp = self.motor.differential_pressure(self.tob) if self.wob > 0 else 0.0
+            motor_rpm = self.motor.speed(
+                min(flow, self.motor.max_flow),
+                min(self.motor_dp, self.motor.stall_dp),
+                self.motor_hours,
+            )
+            self.motor_hours += dt / 3600.0
+        else:
+            self.motor_dp = 0.0
+        self.motor_rpm = motor_rpm
+        bit_rpm_mean = rpm + motor_rpm
+        wear = 1.0 - (min(self.dull, 8.0) / 8.0) ** bit.wear_exponent
+        if self.wob > 1.0 and bit_rpm_mean > 0:
+            rop, self.tob = drillbotics_si(
+                f.aggressiveness * bit.aggressiveness,
+                self.wob,
+                bit_rpm_mean,
+                bit.efficiency * max(wear, 0.05),
+                bit.diameter,
+                ccs,
+            )
+        else:
+            rop, self.tob = 0.0, 0.0
+        rop_cap = min(sp.rop_max, limits.rop_max or math.inf, self.drawworks.max_block_speed)
+        if rop > rop_cap:
+            rop = rop_cap
+            clipped.append("rop")
+        self.sss = self._severity(self.wob, rpm) if (on_bottom and not sliding) else 0.0
+        omega1 = 0.2  # first torsional mode of a ~3 km string [Hz]
+        bit_rpm = max(
+            bit_rpm_mean * (1.0 + self.sss * math.sin(2 * math.pi * omega1 * self.t)), 0.0
+        )
+        # torque & drag with the bit's load
+        mode = "sliding" if sliding else ("drilling" if on_bottom else "rotating")
+        if rpm <= 0 and mode == "rotating":
+            mode = (
+                "pickup"
+                if self.connection is not None and self.connection[0][0] == "pick_up"
+                else "slackoff"
+            )
+        hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
+        rob, _ = self._loads("rotating", 0.0, 0.0)
+        # viscous drag of the mud on the rotating string (the torsional model's damping)
+        surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
+        if rpm <= 0:
+            surface_torque = 0.0
+        t_lim = self.top_drive.torque_limit(rpm)
+        if surface_torque > t_lim:
+            clipped.append("torque")
+        # hole_extension: the bit advances, the hole bends as the BHA and the rock make it
+        ds = 0.0
+        if on_bottom:
+            ds = rop * dt
+            self._extend(ds, sp, sliding)
+            self.bit_depth = self.hole_depth
+            self.dull += bit.wear_coefficient * f.abrasiveness * (f.ucs / 100e6) * ds
+        else:
+            self._move_block(sp, dt)
+        self.rop = rop if on_bottom else 0.0
+        self.t += dt
+        # sensors
+        direction = "lowering" if on_bottom or self.rig_state in (9,) else "static"
+        hook_ind = deadline_hookload(
+            max(hook_true, 0.0),
+            self.drawworks.lines,
+            self.drawworks.sheave_efficiency,
+            direction,
+            self.drawworks.travelling_weight,
+        )
+        s = self.sensors
+        t = self.t
+        hookload = s["hookload"].read(t, hook_ind)
+        wob_surface = max(rob - hook_true, 0.0)
+        spp_true = circ.standpipe_pressure if flow > 0 else 0.0
+        mwd_depth = max(self.hole_depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
+        inc_s, azi_s = self._inc_azi_at(mwd_depth)
+        pumps_on = flow > 0.01
+        meas = Measurements(
+            time=t,
+            rig_state=self._state_code(on_bottom, sliding),
+            hookload=hookload,
+            surface_torque=max(s["torque"].read(t, surface_torque), 0.0) if rpm > 0 else 0.0,
+            surface_rpm=max(s["rpm"].read(t, rpm), 0.0) if rpm > 0 else 0.0,
+            spp=s["spp"].read(t, spp_true) if pumps_on else 0.0,
+            flow_in=max(s["flow_in"].read(t, flow), 0.0) if flow > 0 else 0.0,
+            flow_out=max(s["flow_out"].read(t, flow), 0.0) if flow > 0 else 0.0,
+            block_position=s["block"].read(t, self._block_position()),
+            bit_depth=self.bit_depth,
+            hole_depth=self.hole_depth,
+            rop=self.rop,
+            wob=wob_surface,
+            mwd_depth=mwd_depth,
+            mwd_inc=s["mwd_inc"].read(t, inc_s) if pumps_on else math.nan,
+            mwd_azi=s["mwd_azi"].read(t, azi_s) % 360.0 if pumps_on else math.nan,
+            mwd_toolface=s["mwd_tf"].read(t, self.toolface) % 360.0 if pumps_on else math.nan,
+            mwd_bit_rpm=max(s["mwd_rpm"].read(t, bit_rpm), 0.0) if pumps_on else math.nan,
+            surveys=self._due_surveys(),
+            clipped=tuple(clipped),
+        )
+        self.truth = {
+            "wob": self.wob,
+            "tob": self.tob,
+            "bit_rpm": bit_rpm,
+            "motor_dp": self.motor_dp,
+            "motor_rpm": motor_rpm,
+            "hookload": hook_true,
+            "surface_torque": surface_torque,
+            "spp": spp_true,
+            "ecd": p_bottom / (G * self.tvd_bit),
+            "sss": self.sss,
+            "ccs": ccs,
+            "dull_grade": self.dull,
+            "inc": _inc_azi(self.tangent)[0],
+            "azi": _inc_azi(self.tangent)[1],
+            "tvd": self.pos[2],
+            "north": self.pos[0],
+            "east": self.pos[1],
+            "toolface": self.toolface,
+            "steering_ratio": sp.steering_ratio,
+            "max_wob": self.max_wob,
+            "torque_limit": t_lim,
+            "flow": flow,
+            "rpm": rpm,
+        }
+        if self.hole_depth >= self.total_depth - 1e-6 and self.connection is None:
+            self.done = True
+            meas.done = True
+            meas.rig_state = 10
+            self.events.append((self.t, "td", f"TD reached at {self.hole_depth:.1f} m MD"))
+        if t >= self.scenario.simulation.max_time:
+            self.done = True
+            meas.done = True
+            self.events.append((self.t, "timeout", "simulation.max_time reached before TD"))
+        self._last_meas = meas
+        return meas
+
+    # -- pieces of the step ------------------------------------------------------------------
+    def _loads(self, mode, wob, tob):
+        """Hookload [N] and surface torque [N.m] of the soft-string model in a mode."""
+        md, aa, ag, gg, cz = self._td_geom
+        w, mu, r = self._td_props
+        sign, rotating = MODES[mode]
+        tension, torque, _ = _td_kernel(
+            md, aa, ag, gg, cz, w, mu, r, 1.0, sign, rotating, -wob, tob
+        )
+        return float(tension[0]), float(torque[0])
+
+    def _state_code(self, on_bottom, sliding):
+        if self.connection is not None:
+            return _CONN_CODE[self.connection[0][0]]
+        if on_bottom:
+            return 2 if sliding else 1
+        return 3
+
+    def _block_position(self):
+        stand = self.scenario.rig.drawworks.stand_length
+        return max(stand + 2.0 - (self.bit_depth - self.stand_start), 0.0)
+
+    def _move_block(self, sp, dt):
+        v = self.drawworks.max_block_speed * 0.2
+        stage = self.connection[0][0] if self.connection is not None else None
+        if stage == "pick_up":
+            self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
+        elif stage is not None and stage != "to_bottom":
+            pass
+        elif sp.on_bottom:
+            self.bit_depth = min(self.bit_depth + v * dt, self.hole_depth)
+        else:
+            self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
+
+    def _extend(self, ds, sp, sliding):
+        """Grow the hole by ``ds`` [m] from the bit, bending as the BHA, bit and rock make it."""
+        if ds <= 0:
+            return
+        lag = self.toolface_lag
+        err = (sp.toolface - self.toolface + 180.0) % 360.0 - 180.0
+        self.toolface = (self.toolface + err * (1.0 - math.exp(-self.dt / lag))) % 360.0
+        if self.is_motor:
+            ratio = 1.0 if sliding else 0.0
+        else:
+            ratio = min(max(sp.steering_ratio, 0.0), 1.0)
+        kappa = math.radians(ratio * self.dls_max / 30.0)  # rad/m
+        walk = math.radians(self.formation.walk_rate / 30.0)
+        h, r = _frames(self.tangent)
+        tf = math.radians(self.toolface)
+        # drop tendency of a pendulum-free BHA: alpha sin(inc), alpha = 0.1 deg/30 m
+        inc_now = math.acos(max(-1.0, min(1.0, self.tangent[2])))
+        drop = math.radians(0.1 / 30.0) * math.sin(inc_now)
+        bend = (
+            kappa * (math.cos(tf) * h + math.sin(tf) * r) + walk * math.sin(inc_now) * r - drop * h
+        )
+        t_new = self.tangent + bend * ds
+        t_new /= np.linalg.norm(t_new)
+        # minimum-curvature step for the course from the old to the new tangent
+        dot = max(-1.0, min(1.0, float(self.tangent @ t_new)))
+        beta = math.acos(dot)
+        rf = 1.0 if beta < 1e-8 else math.tan(beta / 2) / (beta / 2)
+        self.pos = self.pos + 0.5 * ds * rf * (self.tangent + t_new)
+        self.tangent = t_new
+        self.hole_depth += ds
+        if self.hole_depth - self.st_md[-1] >= 1.0 or self.hole_depth >= self.total_depth:
+            inc, azi = _inc_azi(t_new)
+            self.st_md.append(self.hole_depth)
+            self.st_inc.append(inc)
+            self.st_azi.append(azi)
+            self.st_pos.append(self.pos.copy())
+
+    def _inc_azi_at(self, md):
+        """The hole's true inclination and azimuth at a measured depth [deg]."""
+        k = int(np.searchsorted(self.st_md, md))
+        k = min(max(k, 0), len(self.st_md) - 1)
+        return self.st_inc[k], self.st_azi[k]
+
+    def _start_connection(self):
+        times = self.scenario.simulation.connection_times
+        stages = []
+        for name in _CONNECTION:
+            if name == "survey":
+                due = (
+                    self.hole_depth - self.last_survey_md
+                    >= self.scenario.sensors.survey_interval - 1e-6
+                )
+                if not due:
+                    continue
+                stages.append(["survey", 60.0])
+            else:
+                stages.append([name, times.get(name, 30.0)])
+        self.connection = stages
+        self.events.append((self.t, "connection", f"connection at {self.hole_depth:.1f} m MD"))
+
+    def _connection_setpoints(self, sp):
+        stage = self.connection[0]
+        stage[1] -= self.dt
+        name = stage[0]
+        out = Setpoints(
+            wob=0.0,
+            rpm=0.0,
+            flow_rate=sp.flow_rate,
+            rop_max=0.0,
+            toolface=sp.toolface,
+            steering_ratio=sp.steering_ratio,
+            on_bottom=False,
+        )
+        if name == "pick_up":
+            out.rpm = 0.0
+        elif name in ("pumps_off", "slips"):
+            out.flow_rate = 0.0
+        elif name == "survey" and stage[1] <= self.dt / 2 + 1e-9:
+            self._take_survey()
+        elif name == "to_bottom":
+            out.on_bottom = True
+            out.rpm = sp.rpm
+        if stage[1] <= 1e-9:
+            self.connection.pop(0)
+            if not self.connection:
+                self.connection = None
+                self.stand_start = self.hole_depth
+                self.bit_depth = self.hole_depth
+                return sp
+        return out
+
+    def _take_survey(self):
+        s = self.scenario.sensors
+        md = max(self.hole_depth - s.mwd_bit_to_sensor, 0.0)
+        inc, azi = self._inc_azi_at(md)
+        n_inc = float(self.rng.normal(0.0, s.inc_noise))
+        n_azi = float(self.rng.normal(0.0, s.azi_noise))
+        # QC: a station whose error exceeds 3 sigma fails the gravity / magnetic checks
+        accepted = abs(n_inc) <= 3 * max(s.inc_noise, 1e-9) and abs(n_azi) <= 3 * max(
+            s.azi_noise, 1e-9
+        )
+        station = (md, min(max(inc + n_inc, 0.0), 180.0), (azi + n_azi) % 360.0, accepted)
+        self.pending_surveys.append((self.t + s.mwd_delay, station))
+        self.last_survey_md = self.hole_depth
+
+    def _due_surveys(self):
+        out = [st for tt, st in self.pending_surveys if tt <= self.t]
+        if out:
+            self.pending_surveys = [(tt, st) for tt, st in self.pending_surveys if tt > self.t]
+            self.survey_log.extend(out)
+        return out
+
+    # -- results -----------------------------------------------------------------------------
+    def drilled_survey(self) -> Survey:
+        """The hole as drilled (truth), stations every metre."""
+        return self._drilled_survey()
+
+    def miss_distances(self) -> list[tuple[str, float]]:
+        """Closest approach of the drilled hole to each target centre [m]."""
+        sv = self.drilled_survey()
+        fine = sv.resample(1.0)
+        pts = fine.positions
+        return [
+            (t.name, float(np.min(np.linalg.norm(pts - t.position, axis=1)))) for t in self.targets
+        ]

@@ -1,0 +1,180 @@
+"""End-of-well report: one self-contained HTML file (figures embedded as PNG)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_report"]
+
+
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
+
+
+def _table(rows, header) -> str:
+    head = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>" for r in rows
+    )
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def write_report(store, run_id: int, path) -> Path:
+    """Write the end-of-well report of a run to ``path`` (HTML) and return the path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from drillsim.engine.simulator import Simulator
+    from drillsim.io.exports import definitive_survey
+    from drillsim.mechanics import StringModel
+    from drillsim.scenario import load_scenario
+
+    info = store.run(run_id)
+    import yaml
+
+    sc = load_scenario(yaml.safe_load(info["scenario_yaml"]))
+    sim = Simulator(sc)
+    plan = sim.plan.survey
+    log = store.log(run_id)
+    step = max(1, len(log) // 4000)
+    lg = log.iloc[::step]
+    surv = definitive_survey(store, run_id, plan_above=plan)
+    targets = sim.targets
+    last = targets[-1]
+    vs_az = float(np.degrees(np.arctan2(last.east, last.north)))
+    figs = []
+
+    # plan vs actual: vertical section and plan view
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.6))
+    vs_plan = plan.vertical_section(vs_az)
+    c, s = np.cos(np.radians(vs_az)), np.sin(np.radians(vs_az))
+    a1.plot(vs_plan, plan.tvd, "k--", label="plan")
+    a1.plot(log["north [m]"] * c + log["east [m]"] * s, log["tvd [m]"], "C0", label="drilled")
+    a1.plot(surv["N [m]"] * c + surv["E [m]"] * s, surv["TVD [m]"], "C1.", ms=4, label="surveys")
+    for t in targets:
+        a1.plot(t.north * c + t.east * s, t.tvd, "rx", ms=9)
+        a2.add_patch(plt.Circle((t.east, t.north), t.radius, fill=False, color="r"))
+    a1.invert_yaxis()
+    a1.set_xlabel(f"vertical section at {vs_az:.1f} deg [m]")
+    a1.set_ylabel("TVD [m]")
+    a1.legend()
+    a2.plot(plan.east, plan.north, "k--", label="plan")
+    a2.plot(log["east [m]"], log["north [m]"], "C0", label="drilled")
+    a2.set_xlabel("east [m]")
+    a2.set_ylabel("north [m]")
+    a2.set_aspect("equal", adjustable="datalim")
+    a2.legend()
+    fig.tight_layout()
+    figs.append(("Plan vs actual", _png(fig)))
+
+    # time and depth logs
+    chans = [
+        ("wob [N]", 1e-3, "WOB [kN]"),
+        ("surface_rpm [rpm]", 1.0, "RPM [rev/min]"),
+        ("surface_torque [N.m]", 1e-3, "torque [kN.m]"),
+        ("hookload [N]", 1e-3, "hookload [kN]"),
+        ("spp [Pa]", 1e-5, "SPP [bar]"),
+        ("flow_in [m3/s]", 6e4, "flow [L/min]"),
+        ("rop [m/s]", 3600.0, "ROP [m/h]"),
+        ("mse [Pa]", 1e-6, "MSE [MPa]"),
+    ]
+    for xname, xcol, xlabel in (
+        ("time", None, "time [h]"),
+        ("depth", "hole_depth [m]", "hole depth [m]"),
+    ):
+        fig, axes = plt.subplots(len(chans), 1, figsize=(11, 12), sharex=True)
+        x = lg.index.to_numpy() / 3600.0 if xcol is None else lg[xcol].to_numpy()
+        for ax, (col, f, label) in zip(axes, chans, strict=True):
+            ax.plot(x, lg[col].to_numpy() * f, lw=0.6)
+            ax.set_ylabel(label, fontsize=8)
+        axes[-1].set_xlabel(xlabel)
+        fig.tight_layout()
+        figs.append((f"{xname.capitalize()} logs", _png(fig)))
+
+    # broomstick with the simulated hookloads
+    drilled = sim.plan.survey if not len(surv) else None
+    from drillsim.trajectory import minimum_curvature
+
+    sv = (
+        minimum_curvature(
+            surv["MD [m]"].to_numpy(), surv["Inc [deg]"].to_numpy(), surv["Azi [deg]"].to_numpy()
+        )
+        if drilled is None
+        else drilled
+    )
+    model = StringModel(sv, sim.string, sim.wellbore, sc.mud.density)
+    depths = np.linspace(max(sim.start_md, 100.0), float(sv.md[-1]), 12)
+    fr = [0.1, 0.2, 0.3, 0.4]
+    bs = model.broomstick(depths, fr)
+    fig, ax = plt.subplots(figsize=(7, 6))
+    tw = sc.rig.drawworks.travelling_weight
+    for i in range(len(fr)):
+        ax.plot(bs["pickup"][i] / 1e3, depths, "C3", lw=0.8, alpha=0.4 + 0.15 * i)
+        ax.plot(bs["slackoff"][i] / 1e3, depths, "C0", lw=0.8, alpha=0.4 + 0.15 * i)
+    ax.plot(bs["rotating"][0] / 1e3, depths, "k", lw=1.2, label="rotating off bottom")
+    rot = (log["rig_state [-]"] == 1) & (log["wob [N]"] < 1e3)
+    ax.plot(
+        (log.loc[rot, "hookload [N]"] - 0 * tw) / 1e3,
+        log.loc[rot, "bit_depth [m]"],
+        "g.",
+        ms=2,
+        label="simulated (deadline) hookload, off bottom",
+    )
+    drl = log["rig_state [-]"].isin([1, 2])
+    ax.plot(
+        log.loc[drl, "hookload [N]"].iloc[::20] / 1e3,
+        log.loc[drl, "bit_depth [m]"].iloc[::20],
+        "m.",
+        ms=1.5,
+        label="simulated hookload, drilling",
+    )
+    ax.invert_yaxis()
+    ax.set_xlabel("hookload [kN] (pick-up red, slack-off blue; friction 0.1-0.4)")
+    ax.set_ylabel("bit depth [m]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    figs.append(("Broomstick", _png(fig)))
+
+    summary = info.get("summary") or {}
+    srows = [(k, json.dumps(v) if isinstance(v, (list, dict)) else v) for k, v in summary.items()]
+    survey_rows = [
+        tuple(f"{v:.2f}" if isinstance(v, float) else v for v in r)
+        for r in surv.itertuples(index=False)
+    ]
+    events = [(f"{t / 3600:.2f}", k, m) for t, k, m in store.events(run_id)]
+    parts = [
+        "<!DOCTYPE html><html><head><meta charset='utf-8'>",
+        f"<title>drillsim end-of-well report: run {run_id} ({html.escape(sc.name)})</title>",
+        "<style>body{font-family:sans-serif;max-width:1150px;margin:auto}"
+        "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;"
+        "padding:2px 6px}img{max-width:100%}</style></head><body>",
+        f"<h1>End-of-well report: run {run_id}, scenario {html.escape(sc.name)}</h1>",
+        f"<p>{html.escape(sc.description)}</p>",
+        "<h2>Summary</h2>",
+        _table(srows, ("figure", "value")),
+    ]
+    for title, src in figs:
+        parts += [f"<h2>{title}</h2>", f"<img src='{src}' alt='{title}'>"]
+    parts += [
+        "<h2>Definitive survey</h2>",
+        _table(survey_rows, tuple(surv.columns)),
+        "<h2>Events</h2>",
+        _table(events, ("time [h]", "kind", "message")),
+        "</body></html>",
+    ]
+    path = Path(path)
+    path.write_text("\n".join(parts), encoding="utf-8")
+    return path

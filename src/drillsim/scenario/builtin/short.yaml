@@ -1,0 +1,29 @@
+# A quick scenario for tests and a first look: 150 m of 8 1/2 in hole below the shoe,
+# nudged to a near target.
+version: 1
+name: short
+description: 150 m of 8 1/2 in hole from the 9 5/8 in shoe at 1,200 m, a gentle nudge to one target.
+well:
+  kickoff_md: 1200 m
+  dls_max: 2 deg/30m
+  hold_after: 10 m
+  targets:
+    - {name: T1, tvd: 1335 m, north: 6 m, east: 3 m, radius: 10 m}
+hole:
+  - {name: 9 5/8 in casing, top: 0 m, bottom: 1200 m, diameter: 8.681 in, cased: true, friction: 0.22}
+  - {name: 8 1/2 in open hole, top: 1200 m, bottom: 1500 m, diameter: 8.5 in, cased: false, friction: 0.30}
+formations:
+  - {name: Shale, top_tvd: 0 m, rock: shale, ucs: 12 MPa, friction_angle: 20 deg, pore_gradient: 1.03 sg, fracture_gradient: 1.6 sg, aggressiveness: 1.3}
+  - {name: Sand, top_tvd: 1280 m, rock: sandstone, ucs: 25 MPa, friction_angle: 30 deg, pore_gradient: 1.05 sg, fracture_gradient: 1.7 sg, aggressiveness: 1.1}
+drill_string:
+  bha: {type: rss}
+  components:
+    - {kind: bit, od: 8.5 in, id: 2 in, length: 0.3 m, linear_weight: 150 lbf/ft}
+    - {kind: rss, od: 6.75 in, id: 2.25 in, length: 4.5 m, linear_weight: 100 lbf/ft}
+    - {kind: mwd, od: 6.75 in, id: 2.8125 in, length: 18 m, linear_weight: 100 lbf/ft}
+    - {kind: collar, od: 6.5 in, id: 2.8125 in, length: 56 m, linear_weight: 91 lbf/ft}
+    - {kind: drill_pipe, od: 5 in, id: 4.276 in, length: 1200 m, linear_weight: 22.6 lbf/ft, tool_joint_od: 6.625 in, tool_joint_id: 3.25 in, tool_joint_length: 0.8 m}
+bit: {diameter: 8.5 in, nozzles: [14/32 in, 14/32 in, 14/32 in, 14/32 in, 14/32 in]}
+mud: {density: 1.2 sg}
+roadmap:
+  - {from_md: 0 m, wob: 10 t, rpm: 150, flow_rate: 2200 L/min, rop_max: 90 m/h}

@@ -1,0 +1,159 @@
+"""Loading scenarios: built-in names or YAML/JSON files, with errors a person can act on."""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from drillsim.scenario.schema import Scenario
+
+__all__ = [
+    "ScenarioError",
+    "builtin_names",
+    "format_errors",
+    "load_scenario",
+    "scenario_json_schema",
+    "scenario_yaml",
+]
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be used; ``errors`` lists ``(path, message)`` pairs."""
+
+    def __init__(self, source: str, errors: list[tuple[str, str]]):
+        self.source = source
+        self.errors = errors
+        lines = "\n".join(f"  {p}: {m}" for p, m in errors)
+        super().__init__(f"{source}: {len(errors)} error(s)\n{lines}")
+
+
+def _path(loc) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "(scenario)"
+
+
+def _unit_of(loc) -> str:
+    """The unit of the field at ``loc`` from its schema description, '' if none."""
+    model = Scenario
+    field = None
+    for part in loc:
+        if isinstance(part, int) or model is None:
+            continue
+        field = model.model_fields.get(str(part))
+        if field is None:
+            return ""
+        ann = field.annotation
+        model = None
+        for cand in (*getattr(ann, "__args__", ()), ann):
+            inner = getattr(cand, "__args__", ())
+            for c in (cand, *inner):
+                if isinstance(c, type) and issubclass(c, BaseModel):
+                    model = c
+    if field is None:
+        return ""
+    for meta in field.metadata:
+        desc = getattr(meta, "json_schema", None)
+        if isinstance(desc, dict) and "[" in desc.get("description", ""):
+            return desc["description"].split("[", 1)[1].split(",", 1)[0]
+    return ""
+
+
+_RANGE = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+
+
+def format_errors(exc: ValidationError) -> list[tuple[str, str]]:
+    """``(path, message)`` for every error of a pydantic validation, paths in dotted form.
+
+    Range errors carry the field's unit: ``mud.density: Input should be less than or equal to
+    2600 kg/m^3 (got 5000.0)``.
+    """
+    out = []
+    for e in exc.errors():
+        loc = [p for p in e["loc"] if not (isinstance(p, str) and p in ("rss", "bent_motor"))]
+        msg = e["msg"].removeprefix("Value error, ")
+        if e["type"] in _RANGE:
+            unit = _unit_of(loc)
+            if unit:
+                msg += f" {unit}"
+        if "input" in e and e["type"] not in ("missing",) and not isinstance(e["input"], dict):
+            msg += f" (got {e['input']!r})"
+        out.append((_path(loc), msg))
+    return out
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped with drillsim."""
+    folder = resources.files("drillsim.scenario") / "builtin"
+    return sorted(
+        p.name.removesuffix(".yaml") for p in folder.iterdir() if p.name.endswith(".yaml")
+    )
+
+
+def _builtin_text(name: str) -> str:
+    return (resources.files("drillsim.scenario") / "builtin" / f"{name}.yaml").read_text()
+
+
+def load_scenario(source) -> Scenario:
+    """A validated scenario from a built-in name, a YAML/JSON file, or a mapping.
+
+    Raises
+    ------
+    ScenarioError
+        Listing every problem with its path, e.g. ``drill_string.components[3].id: id (...)
+        must be smaller than od (...)``.
+    """
+    if isinstance(source, Scenario):
+        return source
+    if isinstance(source, dict):
+        data, label = source, "scenario"
+    else:
+        text_source = str(source)
+        if text_source in builtin_names():
+            data, label = yaml.safe_load(_builtin_text(text_source)), text_source
+        else:
+            path = Path(text_source)
+            if not path.exists():
+                raise ScenarioError(
+                    text_source,
+                    [
+                        (
+                            "(file)",
+                            "no such file, and not a built-in "
+                            f"scenario ({', '.join(builtin_names())})",
+                        )
+                    ],
+                )
+            try:
+                text = path.read_text(encoding="utf-8")
+                data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
+            except (yaml.YAMLError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+                raise ScenarioError(str(path), [("(file)", f"cannot be read: {exc}")]) from None
+            label = str(path)
+        if not isinstance(data, dict):
+            raise ScenarioError(label, [("(file)", "must hold a mapping of scenario fields")])
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(label, format_errors(exc)) from None
+
+
+def scenario_yaml(name: str) -> str:
+    """The YAML text of a built-in scenario, to copy and edit."""
+    if name not in builtin_names():
+        known = ", ".join(builtin_names())
+        raise ScenarioError(name, [("(name)", f"not a built-in scenario ({known})")])
+    return _builtin_text(name)
+
+
+def scenario_json_schema() -> dict:
+    """The JSON Schema of the scenario format."""
+    return Scenario.model_json_schema()

@@ -1,0 +1,352 @@
+"""The scenario schema (version 1): everything a run needs, validated with its units.
+
+Quantities are given in SI or as strings with a unit (``"8.5 in"``, ``"1.25 sg"``,
+``"12 ppg"``, ``"2200 L/min"``); they are stored in SI. Every error names its path, the value
+and the allowed range: ``drill_string.components[3].id: must be smaller than od ...``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Annotated, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationInfo,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
+
+from drillsim import units
+
+SCHEMA_VERSION = 1
+
+
+def _quantity(kind: str, description: str):
+    def parse(v):
+        if isinstance(v, bool):
+            raise ValueError(f"expected a {kind} (number or string with a unit), got {v!r}")
+        try:
+            return units.parse_quantity(v, kind)
+        except units.UnitError as exc:
+            raise ValueError(str(exc)) from None
+
+    unit = units.KINDS[kind].replace("**", "^").replace("*", ".").replace("_per_", "/")
+    return Annotated[
+        float,
+        BeforeValidator(parse),
+        WithJsonSchema(
+            {
+                "anyOf": [{"type": "number"}, {"type": "string"}],
+                "description": f"{description} [{unit}, or a string with a unit]",
+            }
+        ),
+    ]
+
+
+Length = _quantity("length", "length")
+Diameter = _quantity("diameter", "diameter")
+Density = _quantity("density", "density")
+Force = _quantity("force", "force")
+Torque = _quantity("torque", "torque")
+Pressure = _quantity("pressure", "pressure")
+Stress = _quantity("stress", "stress")
+FlowRate = _quantity("flow_rate", "flow rate")
+LinearWeight = _quantity("linear_weight", "weight per length")
+Angle = _quantity("angle", "angle")
+Speed = _quantity("velocity", "speed")
+Rop = _quantity("rop", "rate of penetration")
+RotarySpeed = _quantity("rotary_speed", "rotary speed")
+Dls = _quantity("dls", "dogleg severity")
+Time = _quantity("time", "time")
+Inertia = _quantity("mass_moment_of_inertia", "moment of inertia")
+Power = _quantity("power", "power")
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TieInSpec(_Model):
+    md: Length = 0.0
+    tvd: Length = 0.0
+    north: Length = 0.0
+    east: Length = 0.0
+    inc: Angle = Field(0.0, ge=0.0, le=180.0)
+    azi: Angle = Field(0.0, ge=0.0, lt=360.0)
+
+
+class TargetSpec(_Model):
+    name: str
+    tvd: Length = Field(gt=0.0)
+    north: Length
+    east: Length
+    radius: Length = Field(15.0, gt=0.0)
+
+
+class WellSpec(_Model):
+    tie_in: TieInSpec = TieInSpec()
+    kickoff_md: Length = Field(0.0, ge=0.0, description="straight hole below the tie-in [m]")
+    targets: list[TargetSpec] = Field(min_length=1)
+    dls_max: Dls = Field(3.0, gt=0.0, le=30.0)
+    hold_after: Length = Field(30.0, ge=0.0)
+
+
+class HoleSectionSpec(_Model):
+    name: str = ""
+    top: Length = Field(ge=0.0)
+    bottom: Length = Field(gt=0.0)
+    diameter: Diameter = Field(gt=0.0, le=2.0)
+    cased: bool
+    friction: float = Field(0.25, ge=0.0, le=1.0)
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.bottom <= self.top:
+            raise ValueError(f"bottom ({self.bottom} m) must be deeper than top ({self.top} m)")
+        return self
+
+
+class FormationSpec(_Model):
+    name: str
+    top_tvd: Length = Field(ge=0.0)
+    rock: str = "sandstone"
+    ucs: Stress = Field(gt=0.0, le=400e6)
+    friction_angle: Angle = Field(30.0, ge=0.0, lt=60.0)
+    pore_gradient: Density = Field(1030.0, ge=800.0, le=2600.0)
+    fracture_gradient: Density = Field(1800.0, ge=800.0, le=3000.0)
+    aggressiveness: float = Field(1.0, gt=0.0, le=5.0)
+    abrasiveness: float = Field(1.0, ge=0.0, le=10.0)
+    walk_rate: Dls = Field(0.0, ge=-5.0, le=5.0)
+
+    @model_validator(mode="after")
+    def _window(self):
+        if self.fracture_gradient <= self.pore_gradient:
+            raise ValueError(
+                f"fracture_gradient ({self.fracture_gradient:.0f} kg/m3) must exceed "
+                f"pore_gradient ({self.pore_gradient:.0f} kg/m3)"
+            )
+        return self
+
+
+class ComponentSpec(_Model):
+    kind: Literal["bit", "bha", "motor", "rss", "mwd", "collar", "hwdp", "drill_pipe"]
+    name: str = ""
+    od: Diameter = Field(gt=0.0, le=1.0)
+    id: Diameter = Field(ge=0.0, le=1.0)
+    length: Length = Field(gt=0.0)
+    linear_weight: LinearWeight | None = Field(None, gt=0.0)
+    tool_joint_od: Diameter | None = None
+    tool_joint_id: Diameter | None = None
+    tool_joint_length: Length = 0.0
+
+    @field_validator("id")
+    @classmethod
+    def _id_below_od(cls, v, info: ValidationInfo):
+        od = info.data.get("od")
+        if od is not None and v >= od:
+            raise ValueError(f"must be smaller than od ({od:.4f} m)")
+        return v
+
+    @field_validator("tool_joint_od")
+    @classmethod
+    def _tj_above_od(cls, v, info: ValidationInfo):
+        od = info.data.get("od")
+        if v is not None and od is not None and v < od:
+            raise ValueError(f"must be at least od ({od:.4f} m)")
+        return v
+
+
+class RssSpec(_Model):
+    type: Literal["rss"] = "rss"
+    pad_offset: Length = Field(0.012, gt=0.0, le=0.05, description="tool offset OS [m]")
+    pad_to_bit: Length = Field(2.0, gt=0.0, le=10.0)
+    toolface_lag: Time = Field(20.0, gt=0.0, le=600.0)
+
+
+class MotorSpec(_Model):
+    type: Literal["bent_motor"] = "bent_motor"
+    bend_angle: Angle = Field(1.5, gt=0.0, le=3.0)
+    bit_to_bend: Length = Field(1.8, gt=0.0)
+    bend_to_stabilizer: Length = Field(5.5, gt=0.0)
+    rev_per_volume: float = Field(0.16 / 3.785411784e-3, gt=0.0, description="[rev/m3]")
+    max_flow: FlowRate = Field(0.04, gt=0.0)
+    max_dp: Pressure = Field(5.2e6, gt=0.0)
+    max_torque: Torque = Field(10.8e3, gt=0.0)
+    stall_dp: Pressure = Field(9.4e6, gt=0.0)
+    wear_per_hour: float = Field(0.002, ge=0.0)
+    toolface_lag: Time = Field(30.0, gt=0.0, le=600.0)
+
+    @model_validator(mode="after")
+    def _stall(self):
+        if self.stall_dp <= self.max_dp:
+            raise ValueError("stall_dp must exceed max_dp")
+        return self
+
+
+class BitSpec(_Model):
+    diameter: Diameter = Field(gt=0.0, le=1.0)
+    aggressiveness: float = Field(0.8, gt=0.0, le=5.0)
+    efficiency: float = Field(0.35, gt=0.0, le=1.0)
+    nozzles: list[Diameter] = Field(min_length=1)
+    wear_coefficient: float = Field(
+        2e-5, ge=0.0, description="dull grade per (km drilled x abrasiveness x UCS/100 MPa)"
+    )
+    wear_exponent: float = Field(1.0, gt=0.0)
+
+
+class DrillStringSpec(_Model):
+    components: list[ComponentSpec] = Field(min_length=2)
+    bha: RssSpec | MotorSpec = Field(discriminator="type")
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.components[-1].kind != "drill_pipe":
+            raise ValueError("the last component (top of the string) must be drill_pipe")
+        return self
+
+
+class MudSpec(_Model):
+    density: Density = Field(ge=800.0, le=2600.0)
+    fann: dict[float, float] = Field(
+        default_factory=lambda: {
+            600.0: 55.0,
+            300.0: 35.0,
+            200.0: 28.0,
+            100.0: 20.0,
+            6.0: 8.0,
+            3.0: 7.0,
+        },
+        description="Fann 35 readings {rev/min: dial}",
+    )
+    cuttings_density: Density = Field(2600.0, ge=1500.0, le=4000.0)
+
+
+class DrawworksSpec(_Model):
+    max_hookload: Force = Field(4.5e6, gt=0.0)
+    max_block_speed: Speed = Field(1.5, gt=0.0)
+    max_power: Power = Field(1.5e6, gt=0.0)
+    lines: int = Field(10, ge=2, le=16)
+    sheave_efficiency: float = Field(0.97, gt=0.5, le=1.0)
+    travelling_weight: Force = Field(3.5e5, ge=0.0)
+    stand_length: Length = Field(28.5, gt=5.0, le=45.0)
+
+
+class TopDriveSpec(_Model):
+    max_rpm: RotarySpeed = Field(220.0, gt=0.0)
+    max_torque: Torque = Field(60e3, gt=0.0)
+    base_rpm: RotarySpeed = Field(110.0, gt=0.0, description="constant-torque up to here")
+    inertia: Inertia = Field(150.0, gt=0.0)
+
+
+class PumpSpec(_Model):
+    max_pressure: Pressure = Field(34.5e6, gt=0.0)
+    max_flow: FlowRate = Field(0.07, gt=0.0)
+    max_power: Power = Field(2.2e6, gt=0.0)
+
+
+class RigSpec(_Model):
+    drawworks: DrawworksSpec = DrawworksSpec()
+    top_drive: TopDriveSpec = TopDriveSpec()
+    pumps: PumpSpec = PumpSpec()
+
+
+class ChannelNoise(_Model):
+    noise: float = Field(0.0, ge=0.0, description="standard deviation, in the channel's SI unit")
+    bias: float = 0.0
+    delay: Time = Field(0.0, ge=0.0, le=600.0)
+
+
+class SensorsSpec(_Model):
+    rate: float = Field(1.0, gt=0.0, le=100.0, description="log rate [Hz]")
+    hookload: ChannelNoise = ChannelNoise(noise=2e3)
+    torque: ChannelNoise = ChannelNoise(noise=150.0)
+    rpm: ChannelNoise = ChannelNoise(noise=0.5)
+    spp: ChannelNoise = ChannelNoise(noise=2e4)
+    flow: ChannelNoise = ChannelNoise(noise=2e-4)
+    block_position: ChannelNoise = ChannelNoise(noise=0.005)
+    mwd_bit_to_sensor: Length = Field(12.0, ge=0.0, le=100.0)
+    mwd_delay: Time = Field(20.0, ge=0.0, le=600.0)
+    inc_noise: Angle = Field(0.1, ge=0.0, le=5.0)
+    azi_noise: Angle = Field(0.3, ge=0.0, le=10.0)
+    survey_interval: Length = Field(28.5, gt=0.0, le=100.0)
+
+
+class RoadmapStep(_Model):
+    from_md: Length = Field(ge=0.0)
+    wob: Force = Field(gt=0.0)
+    rpm: RotarySpeed = Field(ge=0.0, le=400.0)
+    flow_rate: FlowRate = Field(gt=0.0)
+    wob_max: Force | None = None
+    rpm_max: RotarySpeed | None = None
+    rop_max: Rop | None = None
+    torque_max: Torque | None = None
+
+
+class ControllerSpec(_Model):
+    driller: Literal["roadmap"] = "roadmap"
+    steer_gain: float = Field(1.0, gt=0.0, le=10.0)
+
+
+class SimulationSpec(_Model):
+    dt: Time = Field(1.0, gt=0.0, le=10.0, description="physics step [s]")
+    seed: int = 1
+    max_time: Time = Field(30 * 86400.0, gt=0.0)
+    connection_times: dict[str, float] = Field(
+        default_factory=lambda: {
+            "pick_up": 45.0,
+            "pumps_off": 30.0,
+            "slips": 90.0,
+            "pumps_on": 45.0,
+            "to_bottom": 30.0,
+        },
+        description="duration of each connection stage [s]",
+    )
+
+
+class Scenario(_Model):
+    """A complete, validated scenario (SI inside)."""
+
+    version: Literal[1] = SCHEMA_VERSION
+    name: str
+    description: str = ""
+    well: WellSpec
+    hole: list[HoleSectionSpec] = Field(min_length=1)
+    formations: list[FormationSpec] = Field(min_length=1)
+    drill_string: DrillStringSpec
+    bit: BitSpec
+    mud: MudSpec
+    rig: RigSpec = RigSpec()
+    sensors: SensorsSpec = SensorsSpec()
+    roadmap: list[RoadmapStep] = Field(min_length=1)
+    controller: ControllerSpec = ControllerSpec()
+    simulation: SimulationSpec = SimulationSpec()
+
+    @model_validator(mode="after")
+    def _consistency(self):
+        tops = [s.top for s in self.hole]
+        if tops[0] != 0.0 or any(
+            abs(a.bottom - b.top) > 1e-6 for a, b in zip(self.hole[:-1], self.hole[1:], strict=True)
+        ):
+            raise ValueError("hole sections must start at md 0 and be contiguous")
+        if self.bit.diameter > self.hole[-1].diameter + 1e-9:
+            raise ValueError(
+                f"bit.diameter ({self.bit.diameter:.4f} m) is larger than the open hole "
+                f"({self.hole[-1].diameter:.4f} m)"
+            )
+        for i, c in enumerate(self.drill_string.components):
+            if c.od > self.hole[-1].diameter + 1e-9:
+                raise ValueError(
+                    f"drill_string.components[{i}].od ({c.od:.4f} m) does not fit the hole "
+                    f"({self.hole[-1].diameter:.4f} m)"
+                )
+        md = [r.from_md for r in self.roadmap]
+        if md[0] != 0.0 or any(b <= a for a, b in itertools.pairwise(md)):
+            raise ValueError("roadmap from_md must start at 0 and increase")
+        if [f.top_tvd for f in self.formations] != sorted(f.top_tvd for f in self.formations):
+            raise ValueError("formations must be listed from the top down")
+        return self

@@ -1,0 +1,246 @@
+"""The run store: one SQLite file for a folder of runs, written as each run goes.
+
+Each run has its scenario (YAML), its channels (names and units), a time log (one row per
+sample: the time [s] and the channel values as a float32 blob), events and surveys. The
+database is in WAL mode and the writer commits every simulated second: a run killed with
+SIGKILL keeps everything up to its last commit, the file stays consistent, and the run is listed
+as ``interrupted`` (its writer's process is gone while it is still marked ``running``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["RunStore", "RunWriter"]
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS runs (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    scenario TEXT NOT NULL,
+    scenario_yaml TEXT NOT NULL,
+    state TEXT NOT NULL,
+    started_utc TEXT NOT NULL,
+    ended_utc TEXT,
+    pid INTEGER,
+    host TEXT,
+    summary TEXT,
+    extra TEXT
+);
+CREATE TABLE IF NOT EXISTS channels (
+    run_id INTEGER NOT NULL, idx INTEGER NOT NULL, name TEXT NOT NULL, unit TEXT NOT NULL,
+    PRIMARY KEY (run_id, idx)
+);
+CREATE TABLE IF NOT EXISTS log (
+    run_id INTEGER NOT NULL, t REAL NOT NULL, data BLOB NOT NULL
+);
+CREATE INDEX IF NOT EXISTS log_run_t ON log (run_id, t);
+CREATE TABLE IF NOT EXISTS events (
+    run_id INTEGER NOT NULL, t REAL NOT NULL, kind TEXT NOT NULL, message TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS surveys (
+    run_id INTEGER NOT NULL, t REAL NOT NULL, md REAL, inc REAL, azi REAL, accepted INTEGER
+);
+"""
+
+
+def _utc_now() -> str:
+    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+def _alive(pid: int | None) -> bool:
+    if not pid:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class RunStore:
+    """A folder of runs: ``DIR/drillsim.sqlite``.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Created if missing.
+    """
+
+    FILE = "drillsim.sqlite"
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.path = self.folder / self.FILE
+        self.db = sqlite3.connect(self.path, timeout=30.0)
+        self.db.execute("PRAGMA journal_mode=WAL")
+        self.db.execute("PRAGMA synchronous=NORMAL")
+        self.db.executescript(_SCHEMA)
+        self.db.commit()
+
+    def close(self):
+        self.db.close()
+
+    # -- writing -------------------------------------------------------------------------------
+    def new_run(self, scenario_name: str, scenario_yaml: str, channels, extra=None) -> RunWriter:
+        """Register a run (state ``running``) and return its writer."""
+        cur = self.db.execute(
+            "INSERT INTO runs (scenario, scenario_yaml, state, started_utc, pid, host, extra) "
+            "VALUES (?, ?, 'running', ?, ?, ?, ?)",
+            (
+                scenario_name,
+                scenario_yaml,
+                _utc_now(),
+                os.getpid(),
+                os.uname().nodename,
+                json.dumps(extra or {}),
+            ),
+        )
+        run_id = int(cur.lastrowid)
+        self.db.executemany(
+            "INSERT INTO channels VALUES (?, ?, ?, ?)",
+            [(run_id, i, n, u) for i, (n, u) in enumerate(channels)],
+        )
+        self.db.commit()
+        return RunWriter(self, run_id, len(channels))
+
+    # -- reading -------------------------------------------------------------------------------
+    def runs(self) -> list[dict]:
+        """All runs: id, scenario, state (running / finished / interrupted), times, summary."""
+        rows = self.db.execute(
+            "SELECT id, scenario, state, started_utc, ended_utc, pid, summary FROM runs ORDER BY id"
+        ).fetchall()
+        out = []
+        for rid, scen, state, start, end, pid, summary in rows:
+            if state == "running" and not _alive(pid):
+                state = "interrupted"
+            n = self.db.execute(
+                "SELECT COUNT(*), MAX(t) FROM log WHERE run_id = ?", (rid,)
+            ).fetchone()
+            out.append(
+                {
+                    "run_id": rid,
+                    "scenario": scen,
+                    "state": state,
+                    "started_utc": start,
+                    "ended_utc": end,
+                    "samples": int(n[0]),
+                    "simulated_time_s": float(n[1] or 0.0),
+                    "summary": json.loads(summary) if summary else None,
+                }
+            )
+        return out
+
+    def run(self, run_id: int) -> dict:
+        """One run's record (raises ValueError for an unknown id)."""
+        for r in self.runs():
+            if r["run_id"] == int(run_id):
+                r["scenario_yaml"] = self.db.execute(
+                    "SELECT scenario_yaml FROM runs WHERE id = ?", (run_id,)
+                ).fetchone()[0]
+                r["extra"] = json.loads(
+                    self.db.execute("SELECT extra FROM runs WHERE id = ?", (run_id,)).fetchone()[0]
+                    or "{}"
+                )
+                return r
+        raise ValueError(f"no run {run_id} in {self.path}")
+
+    def channels(self, run_id: int) -> list[tuple[str, str]]:
+        return [
+            (n, u)
+            for n, u in self.db.execute(
+                "SELECT name, unit FROM channels WHERE run_id = ? ORDER BY idx", (run_id,)
+            )
+        ]
+
+    def log(self, run_id: int):
+        """The time log as a DataFrame indexed by simulated time [s], columns ``name [unit]``."""
+        import pandas as pd
+
+        chans = self.channels(run_id)
+        rows = self.db.execute(
+            "SELECT t, data FROM log WHERE run_id = ? ORDER BY t", (run_id,)
+        ).fetchall()
+        t = np.array([r[0] for r in rows], dtype=float)
+        data = (
+            np.frombuffer(b"".join(r[1] for r in rows), dtype=np.float32).reshape(
+                len(rows), len(chans)
+            )
+            if rows
+            else np.empty((0, len(chans)))
+        )
+        df = pd.DataFrame(data.astype(float), columns=[f"{n} [{u}]" for n, u in chans])
+        df.index = pd.Index(t, name="time [s]")
+        return df
+
+    def events(self, run_id: int) -> list[tuple[float, str, str]]:
+        return list(
+            self.db.execute(
+                "SELECT t, kind, message FROM events WHERE run_id = ? ORDER BY t", (run_id,)
+            )
+        )
+
+    def surveys(self, run_id: int) -> list[tuple[float, float, float, float, int]]:
+        return list(
+            self.db.execute(
+                "SELECT t, md, inc, azi, accepted FROM surveys WHERE run_id = ? ORDER BY md",
+                (run_id,),
+            )
+        )
+
+    def integrity_ok(self) -> bool:
+        return self.db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+
+
+class RunWriter:
+    """Appends one run's samples, events and surveys; commits every simulated second."""
+
+    def __init__(self, store: RunStore, run_id: int, n_channels: int, commit_every: float = 1.0):
+        self.store = store
+        self.run_id = run_id
+        self.n = n_channels
+        self.commit_every = commit_every
+        self._last_commit = -1e300
+        self._rows: list = []
+
+    def sample(self, t: float, values) -> None:
+        """One row of channel values at simulated time ``t`` [s]."""
+        self._rows.append((self.run_id, float(t), np.asarray(values, dtype=np.float32).tobytes()))
+        if t - self._last_commit >= self.commit_every:
+            self.commit(t)
+
+    def event(self, t: float, kind: str, message: str) -> None:
+        self.store.db.execute(
+            "INSERT INTO events VALUES (?, ?, ?, ?)", (self.run_id, float(t), kind, message)
+        )
+
+    def survey(self, t: float, md: float, inc: float, azi: float, accepted: bool) -> None:
+        self.store.db.execute(
+            "INSERT INTO surveys VALUES (?, ?, ?, ?, ?, ?)",
+            (self.run_id, float(t), md, inc, azi, int(accepted)),
+        )
+
+    def commit(self, t: float | None = None) -> None:
+        if self._rows:
+            self.store.db.executemany("INSERT INTO log VALUES (?, ?, ?)", self._rows)
+            self._rows = []
+        self.store.db.commit()
+        if t is not None:
+            self._last_commit = t
+
+    def finish(self, state: str, summary: dict) -> None:
+        """Close the run as ``finished`` (or another state) with its summary."""
+        self.commit()
+        self.store.db.execute(
+            "UPDATE runs SET state = ?, ended_utc = ?, summary = ? WHERE id = ?",
+            (state, _utc_now(), json.dumps(summary), self.run_id),
+        )
+        self.store.db.commit()

@@ -1,0 +1,104 @@
+import math
+
+import numpy as np
+import pytest
+
+from drillsim.engine import (
+    RIG_STATES,
+    STAGES,
+    Drawworks,
+    RoadmapDriller,
+    Setpoints,
+    Simulator,
+    TopDrive,
+    stopping_distance,
+)
+from drillsim.engine.sensors import Sensor
+
+
+def test_step_interface_and_states():
+    sim = Simulator("short")
+    drv = RoadmapDriller(sim.scenario)
+    m = sim.reset()
+    assert m.rig_state == 3 and m.bit_depth < m.hole_depth
+    states = set()
+    for _ in range(3000):
+        m = sim.step(drv.step(m))
+        states.add(m.rig_state)
+    # rotating on bottom, and a full connection with its stages, happened
+    assert {1, 4, 5, 6, 7, 9} <= states
+    assert all(s in RIG_STATES for s in states)
+    assert STAGES[0] == "read_setpoints" and STAGES[-1] == "sensors"
+    assert m.hole_depth > sim.start_md + 30.0
+
+
+def test_equipment_clips_and_says_so():
+    sim = Simulator("short")
+    m = sim.reset()
+    for _ in range(120):
+        m = sim.step(Setpoints(wob=1e5, rpm=900.0, flow_rate=0.5, rop_max=0.02))
+    assert "rpm" in m.clipped and "flow" in m.clipped
+    assert sim.truth["rpm"] == pytest.approx(sim.top_drive.max_rpm)
+    assert sim.truth["flow"] <= sim.pumps.max_flow
+    assert sim.truth["spp"] <= sim.pumps.max_pressure * 1.0001
+
+
+def test_truth_and_readings_differ_by_the_sensor_model():
+    sim = Simulator("short")
+    m = sim.reset()
+    for _ in range(200):
+        m = sim.step(Setpoints(wob=1e5, rpm=120.0, flow_rate=0.035))
+    # the deadline sensor reads the true hookload through the sheaves (lowering while
+    # drilling: the line's sheave friction adds to the reading), plus noise
+    from drillsim.mechanics import deadline_hookload
+
+    dw = sim.drawworks
+    expected = deadline_hookload(
+        sim.truth["hookload"], dw.lines, dw.sheave_efficiency, "lowering", dw.travelling_weight
+    )
+    assert m.hookload > sim.truth["hookload"]
+    assert abs(m.hookload - expected) < 5 * 2e3  # five sigma of the 2 kN sensor noise
+    assert math.isfinite(m.mwd_inc) and m.mwd_depth == pytest.approx(m.hole_depth - 12.0)
+
+
+def test_sensor_delay_and_noise():
+    s = Sensor(0.0, 1.0, 5.0, np.random.default_rng(0))
+    out = [s.read(t, float(t)) for t in range(20)]
+    # the reading at t is the truth at t - 5, plus the bias
+    assert out[10] == pytest.approx(5.0 + 1.0) and out[19] == pytest.approx(14.0 + 1.0)
+    noisy = Sensor(2.0, 0.0, 0.0, np.random.default_rng(1))
+    vals = np.array([noisy.read(t, 10.0) for t in range(4000)])
+    assert vals.std() == pytest.approx(2.0, rel=0.05)  # 4000 samples: 2 % sampling error
+
+
+def test_same_seed_same_run():
+    a, b = Simulator("short"), Simulator("short")
+    for sim in (a, b):
+        m = sim.reset()
+        for _ in range(300):
+            m = sim.step(Setpoints(wob=1e5, rpm=120.0, flow_rate=0.035))
+        sim._end = m
+    assert a._end.hookload == b._end.hookload and a.hole_depth == b.hole_depth
+
+
+def test_stopping_distance_by_hand():
+    # v t_r + v^2 / (2 a), a = (F_b - W) / (W / g + m)
+    v, w, fb, m = 1.2, 1.8e6, 3.0e6, 35e3
+    a = (fb - w) / (w / 9.80665 + m)
+    assert stopping_distance(v, w, fb, m, 0.4) == pytest.approx(v * 0.4 + v * v / (2 * a))
+    with pytest.raises(ValueError, match="brake_force"):
+        stopping_distance(1.0, 2e6, 1e6, 1e4)
+
+
+def test_drawworks_power_limits_speed():
+    dw = Drawworks(4.5e6, 1.5, 1.0e6, 10, 0.97, 3e5)
+    assert dw.max_speed(1e5) == pytest.approx(1.5)
+    slow = dw.max_speed(2.5e6)
+    assert slow < 1.5 and dw.limit_speed(1.5, 2.5e6) == (pytest.approx(slow), True)
+
+
+def test_top_drive_envelope():
+    td = TopDrive(220.0, 60e3, 110.0, 150.0)
+    assert td.torque_limit(50.0) == 60e3
+    assert td.torque_limit(220.0) == pytest.approx(30e3)
+    assert td.limit_rpm(300.0) == (220.0, True)

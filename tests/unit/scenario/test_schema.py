@@ -1,0 +1,96 @@
+import json
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from drillsim.cli import app
+from drillsim.scenario import (
+    ScenarioError,
+    builtin_names,
+    load_scenario,
+    scenario_json_schema,
+    scenario_yaml,
+)
+
+runner = CliRunner()
+
+
+def test_builtins_load_in_si():
+    assert set(builtin_names()) >= {"default", "bent-motor", "short"}
+    sc = load_scenario("default")
+    assert sc.bit.diameter == pytest.approx(8.5 * 0.0254)
+    assert sc.mud.density == pytest.approx(1250.0)
+    assert sc.roadmap[0].wob == pytest.approx(12e3 * 9.80665)  # "12 t" of WOB
+    assert sc.roadmap[0].flow_rate == pytest.approx(2.2 / 60)
+    assert load_scenario("bent-motor").drill_string.bha.type == "bent_motor"
+
+
+def test_yaml_round_trip(tmp_path):
+    p = tmp_path / "mine.yaml"
+    p.write_text(scenario_yaml("short"))
+    assert load_scenario(p) == load_scenario("short")
+    j = tmp_path / "mine.json"
+    j.write_text(json.dumps(yaml.safe_load(scenario_yaml("short"))))
+    assert load_scenario(j).name == "short"
+
+
+def broken():
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["drill_string"]["components"][3]["id"] = "9 in"
+    data["mud"]["density"] = "30 ppg"
+    data["bit"]["nozzles"][0] = "14/32 furlongz"
+    data["rig"] = {"drawworks": {"lines": 1}}
+    return data
+
+
+def test_every_error_is_listed_with_its_path_range_and_unit():
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(broken())
+    paths = dict(info.value.errors)
+    assert "must be smaller than od" in paths["drill_string.components[3].id"]
+    assert "less than or equal to 2600 kg/m^3" in paths["mud.density"]
+    assert "unknown unit 'furlongz'" in paths["bit.nozzles[0]"]
+    assert "greater than or equal to 2" in paths["rig.drawworks.lines"]
+
+
+def test_cross_field_errors():
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["formations"][0]["fracture_gradient"] = "0.9 sg"
+    with pytest.raises(ScenarioError, match="fracture_gradient"):
+        load_scenario(data)
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0]["from_md"] = "10 m"
+    with pytest.raises(ScenarioError, match="from_md must start at 0"):
+        load_scenario(data)
+
+
+def test_unknown_fields_and_files():
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["mud"]["colour"] = "brown"
+    with pytest.raises(ScenarioError, match=r"mud\.colour"):
+        load_scenario(data)
+    with pytest.raises(ScenarioError, match="no such file"):
+        load_scenario("nowhere.yaml")
+
+
+def test_json_schema_describes_units():
+    schema = scenario_json_schema()
+    text = json.dumps(schema)
+    assert "or a string with a unit" in text and "Scenario" in schema["title"]
+
+
+def test_cli_scenario_commands(tmp_path):
+    assert "default" in runner.invoke(app, ["scenario", "list"]).output
+    shown = runner.invoke(app, ["scenario", "show", "short"])
+    assert shown.exit_code == 0 and "name: short" in shown.output
+    assert json.loads(runner.invoke(app, ["scenario", "schema"]).output)["type"] == "object"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(broken()))
+    res = runner.invoke(app, ["scenario", "validate", str(bad)])
+    assert res.exit_code == 2
+    assert "drill_string.components[3].id" in res.output
+    res = runner.invoke(app, ["run", str(bad), "--store", str(tmp_path / "st")])
+    assert res.exit_code == 2
+    assert not (tmp_path / "st").exists()  # nothing written before the scenario is valid
+    assert runner.invoke(app, ["scenario", "validate", "short"]).exit_code == 0

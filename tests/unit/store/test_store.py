@@ -1,0 +1,37 @@
+import subprocess
+import sys
+
+import numpy as np
+
+from drillsim.store import RunStore
+
+
+def test_write_read_and_states(tmp_path):
+    st = RunStore(tmp_path)
+    w = st.new_run("demo", "name: demo\n", [("a", "m"), ("b", "N")])
+    for t in range(10):
+        w.sample(float(t), (t, 2 * t))
+    w.event(3.0, "note", "something")
+    w.survey(4.0, 100.0, 1.0, 45.0, True)
+    w.finish("finished", {"ok": True})
+    log = st.log(w.run_id)
+    assert list(log.columns) == ["a [m]", "b [N]"]
+    np.testing.assert_allclose(log["b [N]"], 2 * np.arange(10))
+    assert st.runs()[0]["state"] == "finished" and st.runs()[0]["summary"] == {"ok": True}
+    assert st.events(w.run_id)[0][1] == "note"
+    assert st.integrity_ok()
+
+
+def test_a_dead_writer_leaves_an_interrupted_run(tmp_path):
+    code = (
+        "import os, sys; from drillsim.store import RunStore\n"
+        f"st = RunStore({str(tmp_path)!r})\n"
+        "w = st.new_run('demo', 'x', [('a', 'm')])\n"
+        "[w.sample(float(t), (t,)) for t in range(5)]\n"
+        "w.commit()\n"
+        "os._exit(0)\n"  # gone without finishing, as after a kill
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+    st = RunStore(tmp_path)
+    run = st.runs()[0]
+    assert run["state"] == "interrupted" and run["samples"] == 5

@@ -1,0 +1,123 @@
+"""The simulator end to end: drill the short scenario, kill a run, read what was kept."""
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from drillsim.cli import app
+from drillsim.store import RunStore
+
+runner = CliRunner()
+
+SUMMARY_KEYS = {
+    "run_id",
+    "scenario",
+    "td_reached",
+    "final_md_m",
+    "simulated_time_s",
+    "wall_time_s",
+    "realtime_factor",
+    "average_rop_m_per_h",
+    "targets",
+    "limit_violations",
+    "events",
+}
+
+
+def test_short_scenario_to_td_with_store_exports_and_report(tmp_path):
+    store = tmp_path / "runs"
+    summary = tmp_path / "summary.json"
+    res = runner.invoke(
+        app, ["run", "short", "--store", str(store), "--summary-json", str(summary)]
+    )
+    assert res.exit_code == 0, res.output
+    s = json.loads(summary.read_text())
+    assert SUMMARY_KEYS <= set(s)
+    assert s["td_reached"] and s["limit_violations"] == 0
+    assert s["final_md_m"] == pytest.approx(s["planned_td_m"], abs=0.5)
+    # the roadmap driller steers by a simple rule: inside the 10 m target radius
+    assert s["targets"][0]["miss_distance_m"] < 10.0
+    assert s["realtime_factor"] > 100  # a floor for CI, not the benchmark figure
+    out = store / f"run-{s['run_id']}"
+    log = pd.read_csv(out / "log.csv")
+    # 1 Hz log with UTC ISO-8601 timestamps to the millisecond, units in the names
+    assert log["Time [UTC]"].str.match(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z").all()
+    assert np.allclose(np.diff(log["Elapsed [s]"]), 1.0)
+    assert {"Hookload [kN]", "WOB [kN]", "ROP [m/h]", "SPP [kPa]"} <= set(log.columns)
+    assert "<img src='data:image/png;base64," in (out / "report.html").read_text()
+    survey = pd.read_csv(out / "survey.csv")
+    assert survey["Station"].iloc[-1] == "bit (projected)"
+    assert survey["MD [m]"].iloc[-1] == pytest.approx(s["final_md_m"], abs=0.01)
+    for fmt, suffix in (("parquet", "parquet"), ("las", "las"), ("survey", "csv")):
+        target = tmp_path / f"x.{suffix}"
+        r = runner.invoke(
+            app,
+            ["export", str(s["run_id"]), "--store", str(store), "--format", fmt, "-o", str(target)],
+        )
+        assert r.exit_code == 0, r.output
+        assert target.stat().st_size > 400
+    assert pd.read_parquet(tmp_path / "x.parquet").shape[0] == log.shape[0]
+    import lasio
+
+    las = lasio.read(tmp_path / "x.las")
+    assert "HOOKLOAD" in las.keys()
+    listed = json.loads(runner.invoke(app, ["runs", "--store", str(store), "--json"]).output)
+    assert listed[0]["state"] == "finished"
+    r = runner.invoke(app, ["report", "99", "--store", str(store)])
+    assert r.exit_code == 2 and "no run 99" in r.output
+
+
+def test_sigkill_keeps_what_was_committed(tmp_path):
+    store = tmp_path / "runs"
+    env = dict(os.environ)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "drillsim.cli",
+            "run",
+            "default",
+            "--store",
+            str(store),
+            "--no-exports",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=env,
+    )
+    db = store / RunStore.FILE
+    deadline = time.time() + 120
+    samples = 0
+    try:
+        while time.time() < deadline:
+            time.sleep(0.5)
+            if db.exists():
+                try:
+                    con = sqlite3.connect(db, timeout=5)
+                    samples = con.execute("SELECT COUNT(*) FROM log").fetchone()[0]
+                    con.close()
+                except sqlite3.OperationalError:
+                    continue
+                if samples > 3000:
+                    break
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    assert samples > 3000, "the run did not get going"
+    st = RunStore(store)
+    run = st.runs()[0]
+    assert run["state"] == "interrupted"
+    assert st.integrity_ok()
+    log = st.log(run["run_id"])
+    assert len(log) >= samples  # nothing committed was lost
+    # the log is whole: one row per simulated second, no gap, up to the last commit
+    assert np.allclose(np.diff(log.index.to_numpy()), 1.0)
