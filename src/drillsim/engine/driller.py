@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from drillsim.directional.toolface import toolface_frame
 from drillsim.engine.simulator import Measurements, Setpoints
 from drillsim.scenario import Scenario
 from drillsim.trajectory import TieIn, minimum_curvature, plan_trajectory
@@ -117,18 +118,7 @@ class RoadmapDriller:
         want /= norm
         turn = want - (want @ t_now) * t_now
         angle = math.degrees(math.asin(min(1.0, float(np.linalg.norm(turn)))))
-        horiz = math.hypot(t_now[0], t_now[1])
-        if horiz < 1e-9:
-            h, r = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-        else:
-            h = np.array([t_now[0] * t_now[2] / horiz, t_now[1] * t_now[2] / horiz, -horiz])
-            r = np.array(
-                [
-                    t_now[1] * h[2] - t_now[2] * h[1],
-                    t_now[2] * h[0] - t_now[0] * h[2],
-                    t_now[0] * h[1] - t_now[1] * h[0],
-                ]
-            )
+        h, r = toolface_frame(t_now)
         tf = math.degrees(math.atan2(float(turn @ r), float(turn @ h))) % 360.0
         # the DLS that turns the angle over the look-ahead, as a share of the tool's capacity
         needed = angle / max(self.lookahead, 1.0) * 30.0

@@ -27,6 +27,7 @@ from drillsim.bit.models import drillbotics_si
 from drillsim.bit.motor import MudMotor
 from drillsim.bit.rock import confined_compressive_strength
 from drillsim.directional.tendency import bent_motor_build_rate, push_the_bit_dls
+from drillsim.directional.toolface import toolface_frame
 from drillsim.drillstring import Component, DrillString, G
 from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
 from drillsim.dynamics.laws import ConstantSpeed
@@ -88,7 +89,8 @@ class Setpoints:
     rop_max : float
         Largest rate of penetration the autodriller may drill at [m/s].
     toolface : float
-        Steering toolface from the high side [deg].
+        Steering toolface [deg]: from the high side, or from north below 5 deg inclination
+        (magnetic toolface; :func:`drillsim.directional.toolface.toolface_frame`).
     steering_ratio : float
         RSS: fraction of the time the pads push at the toolface [-]; bent motor: 1 to slide
         at the toolface, 0 to rotate.
@@ -150,15 +152,6 @@ def _inc_azi(t):
     inc = math.degrees(math.acos(max(-1.0, min(1.0, t[2]))))
     azi = math.degrees(math.atan2(t[1], t[0])) % 360.0
     return inc, azi
-
-
-def _frames(t):
-    horiz = math.hypot(t[0], t[1])
-    if horiz < 1e-9:
-        return np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-    h = np.array([t[0] * t[2] / horiz, t[1] * t[2] / horiz, -horiz])
-    r = np.array([t[1] * h[2] - t[2] * h[1], t[2] * h[0] - t[0] * h[2], t[0] * h[1] - t[1] * h[0]])
-    return h, r
 
 
 class Simulator:
@@ -650,7 +643,7 @@ class Simulator:
             ratio = min(max(sp.steering_ratio, 0.0), 1.0)
         kappa = math.radians(ratio * self.dls_max / 30.0)  # rad/m
         walk = math.radians(self.formation.walk_rate / 30.0)
-        h, r = _frames(self.tangent)
+        h, r = toolface_frame(self.tangent)
         tf = math.radians(self.toolface)
         # drop tendency of a pendulum-free BHA: alpha sin(inc), alpha = 0.1 deg/30 m
         inc_now = math.acos(max(-1.0, min(1.0, self.tangent[2])))

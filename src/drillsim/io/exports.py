@@ -99,9 +99,11 @@ def export_log(store, run_id: int, fmt: str, path) -> Path:
 def definitive_survey(store, run_id: int, plan_above=None):
     """The accepted survey stations, computed by minimum curvature and extrapolated to the bit.
 
-    Returns a DataFrame with MD, Inc, Azi, TVD, N, E, DLS per station (units in the column
-    names), the last row the bit: projected straight from the last station along its
-    direction (the tool's own projection is the subject of directional control).
+    Above the run's first station (the hole drilled before it, to the casing shoe) the
+    stations are the plan's, which the run starts from. Returns a DataFrame with MD, Inc,
+    Azi, TVD, N, E, DLS per station (units in the column names), the last row the bit:
+    projected straight from the last station along its direction (the tool's own projection
+    is the subject of directional control).
     """
     if plan_above is None:
         import yaml
