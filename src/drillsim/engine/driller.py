@@ -18,7 +18,7 @@ import numpy as np
 from drillsim.directional.toolface import toolface_frame
 from drillsim.engine.simulator import Measurements, Setpoints
 from drillsim.scenario import Scenario
-from drillsim.trajectory import TieIn, minimum_curvature, plan_trajectory
+from drillsim.trajectory import minimum_curvature
 
 __all__ = ["RoadmapDriller"]
 
@@ -40,19 +40,9 @@ class RoadmapDriller:
 
     def __init__(self, scenario: Scenario, lookahead: float = 60.0):
         self.scenario = scenario
-        w = scenario.well
-        ti = w.tie_in
-        from drillsim.trajectory import Target
+        from drillsim.wells.default import build_well
 
-        targets = [Target(t.tvd, t.north, t.east, t.radius, t.name) for t in w.targets]
-        self.plan = plan_trajectory(
-            TieIn(ti.md, ti.tvd, ti.north, ti.east, ti.inc, ti.azi),
-            targets,
-            w.dls_max,
-            hold_before=w.kickoff_md,
-            hold_after=w.hold_after,
-            step=10.0,
-        )
+        self.plan = build_well(scenario).plan
         self.lookahead = lookahead
         fine = self.plan.survey.resample(1.0)
         self._plan_md = fine.md

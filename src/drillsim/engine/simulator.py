@@ -28,7 +28,7 @@ from drillsim.bit.motor import MudMotor
 from drillsim.bit.rock import confined_compressive_strength
 from drillsim.directional.tendency import bent_motor_build_rate, push_the_bit_dls
 from drillsim.directional.toolface import toolface_frame
-from drillsim.drillstring import Component, DrillString, G
+from drillsim.drillstring import G
 from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
 from drillsim.dynamics.laws import ConstantSpeed
 from drillsim.dynamics.string_model import MUD_DAMPING
@@ -39,8 +39,7 @@ from drillsim.mechanics.sheaves import deadline_hookload
 from drillsim.mechanics.string_loads import StringModel
 from drillsim.mechanics.torque_drag import MODES, _geometry_kernel, _td_kernel
 from drillsim.scenario import Scenario, load_scenario
-from drillsim.trajectory import Survey, Target, TieIn, minimum_curvature, plan_trajectory
-from drillsim.wellbore import HoleSection, Wellbore
+from drillsim.trajectory import Survey, minimum_curvature
 
 __all__ = ["RIG_STATES", "STAGES", "Measurements", "Setpoints", "Simulator"]
 
@@ -166,53 +165,17 @@ class Simulator:
     def __init__(self, scenario):
         self.scenario: Scenario = load_scenario(scenario)
         sc = self.scenario
-        w = sc.well
-        self.targets = tuple(Target(t.tvd, t.north, t.east, t.radius, t.name) for t in w.targets)
-        ti = w.tie_in
-        self.plan = plan_trajectory(
-            TieIn(ti.md, ti.tvd, ti.north, ti.east, ti.inc, ti.azi),
-            self.targets,
-            w.dls_max,
-            hold_before=w.kickoff_md,
-            hold_after=w.hold_after,
-            step=10.0,
-            name=f"{sc.name} plan",
-        )
+        from drillsim.wells.default import build_well
+
+        well = build_well(sc)
+        self.plan = well.plan
+        self.targets = well.plan.targets
         self.total_depth = self.plan.total_depth
-        self.wellbore = Wellbore(
-            tuple(
-                HoleSection(
-                    s.top,
-                    s.bottom if i < len(sc.hole) - 1 else max(s.bottom, self.total_depth + 100.0),
-                    s.diameter,
-                    s.cased,
-                    s.friction,
-                    s.name,
-                )
-                for i, s in enumerate(sc.hole)
-            )
-        )
+        self.wellbore = well.wellbore
         self.start_md = max((s.bottom for s in sc.hole if s.cased), default=0.0)
         if self.start_md >= self.total_depth:
             raise ValueError("the deepest casing shoe is below the planned TD: nothing to drill")
-        self.string = DrillString(
-            tuple(
-                Component(
-                    "drill_pipe"
-                    if c.kind == "drill_pipe"
-                    else ("bit" if c.kind == "bit" else "bha"),
-                    c.od,
-                    c.id,
-                    c.length,
-                    c.linear_weight,
-                    c.tool_joint_od,
-                    c.tool_joint_id,
-                    c.tool_joint_length,
-                    name=c.name or c.kind,
-                )
-                for c in sc.drill_string.components
-            )
-        )
+        self.string = well.string
         bha = sc.drill_string.bha
         self.is_motor = bha.type == "bent_motor"
         if self.is_motor:

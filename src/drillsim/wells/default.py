@@ -1,4 +1,5 @@
-"""The built-in default well: a 3D directional well through three targets, about 3,300 m MD.
+"""The built-in wells, built from their scenarios: the default is a 3D directional well through
+three targets, about 3,300 m MD.
 
 Vertical to a kick-off at 600 m, a 3 deg/30 m build and turn to 37 deg towards the first
 target, a second build and turn to 61 deg, then a drop back towards vertical into the third
@@ -64,97 +65,93 @@ class BuiltinWell:
         return current
 
 
-def default_well() -> BuiltinWell:
-    """The default well (see the module docstring)."""
-    targets = [
-        Target(1500.0, 500.0, 200.0, radius=15.0, name="T1"),
-        Target(2050.0, 1250.0, 650.0, radius=15.0, name="T2"),
-        Target(2500.0, 1500.0, 800.0, radius=15.0, name="T3"),
-    ]
-    dls_max = 3.0
+def build_well(scenario) -> BuiltinWell:
+    """The well of a scenario -- plan, hole, string, mud, formations -- for the analyses.
+
+    The simulator builds its well the same way, so an analysis and a run of one scenario
+    describe the same well. The deepest hole section is extended to below the planned TD.
+    """
+    from drillsim.scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    w = sc.well
+    ti = w.tie_in
+    targets = [Target(t.tvd, t.north, t.east, t.radius, t.name) for t in w.targets]
     plan = plan_trajectory(
-        TieIn(), targets, dls_max, hold_before=600.0, hold_after=60.0, name="default plan"
+        TieIn(ti.md, ti.tvd, ti.north, ti.east, ti.inc, ti.azi),
+        targets,
+        w.dls_max,
+        hold_before=w.kickoff_md,
+        hold_after=w.hold_after,
+        step=10.0,
+        name=f"{sc.name} plan",
     )
-    bit = q("8.5 in", "diameter")
+    last = len(sc.hole) - 1
     wellbore = Wellbore(
-        (
+        tuple(
             HoleSection(
-                0.0, 1200.0, q("8.681 in", "diameter"), True, 0.22, "9 5/8 in 47 ppf casing"
-            ),
-            HoleSection(1200.0, 5000.0, bit, False, 0.30, "8 1/2 in open hole"),
+                h.top,
+                max(h.bottom, plan.total_depth + 100.0) if i == last else h.bottom,
+                h.diameter,
+                h.cased,
+                h.friction,
+                h.name,
+            )
+            for i, h in enumerate(sc.hole)
         )
     )
-    lbf_ft = "linear_weight"
+    kinds = {"drill_pipe": "drill_pipe", "bit": "bit", "collar": "collar", "hwdp": "hwdp"}
     string = DrillString(
-        (
+        tuple(
             Component(
-                "bit", bit, q("2 in", "diameter"), 0.3, q("150 lbf/ft", lbf_ft), name="PDC bit"
-            ),
-            Component(
-                "bha",
-                q("6.75 in", "diameter"),
-                q("2.25 in", "diameter"),
-                4.5,
-                q("100 lbf/ft", lbf_ft),
-                name="push-the-bit RSS",
-            ),
-            Component(
-                "bha",
-                q("6.75 in", "diameter"),
-                q("2.8125 in", "diameter"),
-                18.0,
-                q("100 lbf/ft", lbf_ft),
-                name="MWD/LWD",
-            ),
-            Component(
-                "collar",
-                q("6.5 in", "diameter"),
-                q("2.8125 in", "diameter"),
-                56.0,
-                q("91 lbf/ft", lbf_ft),
-                name="6 1/2 in drill collars",
-            ),
-            Component(
-                "hwdp",
-                q("5 in", "diameter"),
-                q("3 in", "diameter"),
-                140.0,
-                q("49.3 lbf/ft", lbf_ft),
-                tool_joint_od=q("6.625 in", "diameter"),
-                tool_joint_length=1.2,
-                name="5 in HWDP",
-            ),
-            Component(
-                "drill_pipe",
-                q("5 in", "diameter"),
-                q("4.276 in", "diameter"),
-                3000.0,
-                q("22.6 lbf/ft", lbf_ft),
-                tool_joint_od=q("6.625 in", "diameter"),
-                tool_joint_id=q("3.25 in", "diameter"),
-                tool_joint_length=0.8,
-                name="5 in 19.5 ppf S-135 drill pipe",
-            ),
+                kinds.get(c.kind, "bha"),
+                c.od,
+                c.id,
+                c.length,
+                c.linear_weight,
+                c.tool_joint_od,
+                c.tool_joint_id,
+                c.tool_joint_length,
+                name=c.name or c.kind,
+            )
+            for c in sc.drill_string.components
         ),
-        name="8 1/2 in RSS string",
+        name=f"{sc.name} string",
     )
-    formations = (
-        Formation("Nordland shale", 0.0, 15e6, 20.0, 1030.0, 1550.0, 1.2, 0.5, 0.0),
-        Formation("Hordaland claystone", 800.0, 30e6, 24.0, 1050.0, 1650.0, 1.0, 0.8, 0.2),
-        Formation("Balder tuff", 1600.0, 55e6, 30.0, 1080.0, 1750.0, 0.8, 1.5, -0.3),
-        Formation("Heimdal sandstone", 2100.0, 70e6, 34.0, 1150.0, 1850.0, 0.9, 2.5, 0.4),
+    formations = tuple(
+        Formation(
+            f.name,
+            f.top_tvd,
+            f.ucs,
+            f.friction_angle,
+            f.pore_gradient,
+            f.fracture_gradient,
+            f.aggressiveness,
+            f.abrasiveness,
+            f.walk_rate,
+        )
+        for f in sc.formations
     )
+    drive = 0.0 if sc.drill_string.bha.type == "bent_motor" else q("350 psi", "pressure")
     return BuiltinWell(
-        "default",
+        sc.name,
         plan,
         wellbore,
         string,
-        q("1.25 sg", "density"),
-        dls_max,
-        bit,
+        sc.mud.density,
+        w.dls_max,
+        sc.bit.diameter,
         formations,
-        fann=((600.0, 55.0), (300.0, 35.0), (200.0, 28.0), (100.0, 20.0), (6.0, 8.0), (3.0, 7.0)),
-        nozzle_diameters=(q("13/32 in", "diameter"),) * 5,
-        flow_rate=q("2200 L/min", "flow_rate"),
-        drive_pressure_drop=q("350 psi", "pressure"),
+        bit_aggressiveness=sc.bit.aggressiveness,
+        bit_efficiency=sc.bit.efficiency,
+        fann=tuple(sorted(sc.mud.fann.items(), reverse=True)),
+        nozzle_diameters=tuple(sc.bit.nozzles),
+        flow_rate=sc.roadmap[0].flow_rate,
+        drive_pressure_drop=drive,
+        cuttings_density=sc.mud.cuttings_density,
     )
+
+
+def default_well() -> BuiltinWell:
+    """The well of the built-in ``default`` scenario (see the module docstring)."""
+    return build_well("default")
