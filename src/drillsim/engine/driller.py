@@ -75,6 +75,9 @@ class RoadmapDriller:
         )
         self.toolface = 0.0
         self.ratio = 0.0
+        self._prev_state = 3
+        self._stand_start = None
+        self._slide_len = 0.0
 
     def _add_surveys(self, stations):
         changed = False
@@ -115,6 +118,29 @@ class RoadmapDriller:
         ratio = min(1.0, self.scenario.controller.steer_gain * needed / self.dls_max)
         return tf, ratio
 
+    def _slide_plan(self, m: Measurements, tf: float, ratio: float):
+        """Bent motor: slide the share of each stand the turn needs, at one toolface, then rotate.
+
+        At the start of a stand (the first step on bottom after a connection) the needed DLS
+        as a share of the motor's build rate sets the slide length, ``ratio x stand``; the
+        stand is slid first, at the toolface of that moment, and rotated for the rest.
+        """
+        stand = self.scenario.rig.drawworks.stand_length
+        on_bottom = m.rig_state in (1, 2)
+        new_stand = on_bottom and (
+            self._stand_start is None
+            or self._prev_state >= 4
+            or m.hole_depth - self._stand_start >= stand
+        )
+        if new_stand:
+            self._stand_start = m.hole_depth
+            self._slide_len = ratio * stand
+            self.toolface = tf
+        if self._stand_start is None:
+            return tf, 0.0
+        sliding = m.hole_depth - self._stand_start < self._slide_len
+        return self.toolface, 1.0 if sliding else 0.0
+
     def step(self, m: Measurements) -> Setpoints:
         """The next setpoints for these readings."""
         self._add_surveys(m.surveys)
@@ -124,7 +150,8 @@ class RoadmapDriller:
                 road = r
         tf, ratio = self._steer(m)
         if self.is_motor:
-            ratio = 1.0 if ratio > 0.33 else 0.0
+            tf, ratio = self._slide_plan(m, tf, ratio)
+        self._prev_state = m.rig_state
         rop_max = road.rop_max if road.rop_max is not None else 0.05
         return Setpoints(
             wob=road.wob,

@@ -193,6 +193,7 @@ def run_scenario(
             if on_bottom_time > 0
             else 0.0,
             "targets": [{"name": n, "miss_distance_m": round(d, 3)} for n, d in misses],
+            "tortuosity_deg_per_30m": round(sim.tortuosity(), 4),
             "limit_violations": int(violations),
             "events": int(n_events),
             "surveys": len(sim.survey_log),

@@ -710,6 +710,23 @@ class Simulator:
         """The hole as drilled (truth), stations every metre."""
         return self._drilled_survey()
 
+    def tortuosity(self) -> float:
+        """Mean absolute deviation of the drilled DLS from the plan's [deg/30 m].
+
+        Both are taken over the same 30 m courses of the section drilled (from the shoe to
+        the bit): a well that follows its plan exactly scores 0, one that zig-zags about it
+        scores the mean extra curvature it put in the hole.
+        """
+        end = min(self.hole_depth, self.total_depth)
+        if end - self.start_md < 60.0:
+            return 0.0
+        md = np.arange(self.start_md, end, 30.0)
+        drilled = self.drilled_survey().interpolate(md)
+        planned = self.plan.survey.interpolate(md)
+        d = minimum_curvature(md, drilled.inc, drilled.azi).dls[1:]
+        p = minimum_curvature(md, planned.inc, planned.azi).dls[1:]
+        return float(np.mean(np.abs(d - p)))
+
     def miss_distances(self) -> list[tuple[str, float]]:
         """Closest approach of the drilled hole to each target centre [m]."""
         sv = self.drilled_survey()
