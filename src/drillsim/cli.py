@@ -518,6 +518,7 @@ def run(
     ),
     summary_json: Path = typer.Option(None, "--summary-json", help="Write the summary here."),
     exports: bool = typer.Option(True, help="Write CSV log, survey and HTML report after."),
+    steering: str = typer.Option("pursuit", help="Driller's steering: pursuit, pi or areas."),
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
@@ -553,8 +554,16 @@ def run(
                 simt=f"{m.time / 3600:.1f} h",
             )
 
+        if steering not in ("pursuit", "pi", "areas"):
+            raise typer.BadParameter(
+                f"{steering!r}; use pursuit, pi or areas", param_hint="--steering"
+            )
         result = run_scenario(
-            sc if scenario != sc.name else scenario, store, realtime=realtime, progress=progress
+            sc if scenario != sc.name else scenario,
+            store,
+            realtime=realtime,
+            progress=progress,
+            steering=steering,
         )
     summ = result.summary
     if exports:
@@ -582,6 +591,7 @@ def run(
         "wall_time_s",
         "realtime_factor",
         "average_rop_m_per_h",
+        "tortuosity_deg_per_30m",
         "limit_violations",
         "events",
     ):

@@ -70,6 +70,19 @@ def test_short_scenario_to_td_with_store_exports_and_report(tmp_path):
 
     las = lasio.read(tmp_path / "x.las")
     assert "HOOKLOAD" in las.keys()
+    # after each accepted survey the driller reported the bit against the plan and re-planned
+    st = RunStore(store)
+    reports = [json.loads(msg) for _, kind, msg in st.events(s["run_id"]) if kind == "survey"]
+    assert reports and {
+        "distance_to_plan_m",
+        "direction_to_plan_deg",
+        "dls_to_next_target",
+        "replanned",
+    } <= set(reports[0])
+    assert all(r["distance_to_plan_m"] < 5.0 for r in reports)
+    accepted = [row[4] for row in st.surveys(s["run_id"])]
+    assert len(accepted) >= 4 and sum(accepted) >= 3  # QC rejects the odd station, not most
+    st.close()
     listed = json.loads(runner.invoke(app, ["runs", "--store", str(store), "--json"]).output)
     assert listed[0]["state"] == "finished"
     r = runner.invoke(app, ["report", "99", "--store", str(store)])

@@ -11,14 +11,17 @@ on; the toolface turns the hole towards it and the steering ratio grows with the
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 
+from drillsim.directional.control import PIAttitudeController, SteeringAreas
+from drillsim.directional.response import advance_direction
 from drillsim.directional.toolface import toolface_frame
 from drillsim.engine.simulator import Measurements, Setpoints
 from drillsim.scenario import Scenario
-from drillsim.trajectory import minimum_curvature
+from drillsim.trajectory import TieIn, UnreachableTargetError, minimum_curvature, plan_trajectory
 
 __all__ = ["RoadmapDriller"]
 
@@ -34,20 +37,32 @@ class RoadmapDriller:
     Parameters
     ----------
     scenario : Scenario
-    lookahead : float
-        Distance along the plan ahead of the bit that the driller aims at [m].
+    lookahead : float, optional
+        Distance along the path ahead of the bit that pursuit aims at [m]: 60 m for an RSS,
+        40 m for a bent motor by default.
+    steering : {"pursuit", "pi", "areas"}
+        Pursuit of the re-planned path, the PI attitude controller, or the steering areas.
     """
 
-    def __init__(self, scenario: Scenario, lookahead: float = 60.0):
+    def __init__(
+        self, scenario: Scenario, lookahead: float | None = None, steering: str = "pursuit"
+    ):
+        if steering not in ("pursuit", "pi", "areas"):
+            raise ValueError(f"steering must be 'pursuit', 'pi' or 'areas'; got {steering!r}")
+        self.steering = steering
         self.scenario = scenario
         from drillsim.wells.default import build_well
 
-        self.plan = build_well(scenario).plan
-        self.lookahead = lookahead
+        well = build_well(scenario)
+        self.plan = well.plan
+        self._pipe = well.string.components[-1]
+        self._bha_length = well.string.bha_length
+        self.is_motor = scenario.drill_string.bha.type == "bent_motor"
+        # a bent motor steers in discrete slides: it pursues a nearer point of the path
+        self.lookahead = lookahead if lookahead is not None else (40.0 if self.is_motor else 60.0)
         fine = self.plan.survey.resample(1.0)
         self._plan_md = fine.md
         self._plan_pos = fine.positions
-        self.is_motor = scenario.drill_string.bha.type == "bent_motor"
         bha = scenario.drill_string.bha
         if self.is_motor:
             from drillsim.directional.tendency import bent_motor_build_rate
@@ -78,6 +93,17 @@ class RoadmapDriller:
         self._prev_state = 3
         self._stand_start = None
         self._slide_len = 0.0
+        self.active_plan = self.plan
+        self._active_md = self._plan_md
+        self._active_pos = self._plan_pos
+        self.events: list = []
+        self._last_md = None
+        self._pi = PIAttitudeController(1.0, 0.005, self.dls_max)
+        self._areas = SteeringAreas()
+        self._cmd = (0.0, 0.0)
+        self._tf_set = 0.0
+        self._tf_trim = 0.0
+        self._spp_off = None
 
     def _add_surveys(self, stations):
         changed = False
@@ -91,8 +117,106 @@ class RoadmapDriller:
             self._survey = minimum_curvature(
                 np.array(self.s_md), np.array(self.s_inc), np.array(self.s_azi)
             )
+        return changed
+
+    def project_to_bit(self, m: Measurements):
+        """Bit position (north, east, tvd) [m] and direction, projected from the last survey.
+
+        The bit's direction is the MWD direction advanced over the sensor offset by the tool's
+        commanded response (toolface and steering ratio); the position follows the arc from
+        the last survey station to the bit.
+        """
+        sv = self._survey
+        inc = m.mwd_inc if math.isfinite(m.mwd_inc) else sv.inc[-1]
+        azi = m.mwd_azi if math.isfinite(m.mwd_azi) else sv.azi[-1]
+        offset = max(m.hole_depth - m.mwd_depth, 0.0)
+        tf, sr = self._cmd
+        t_bit = advance_direction(_tangent(inc, azi), offset, sr, self.dls_max, tf)
+        t_last = _tangent(sv.inc[-1], sv.azi[-1])
+        ahead = max(m.hole_depth - sv.md[-1], 0.0)
+        p_bit = np.array([sv.north[-1], sv.east[-1], sv.tvd[-1]]) + ahead * 0.5 * (t_last + t_bit)
+        return p_bit, t_bit
+
+    def _replan(self, m: Measurements):
+        """After a survey: report the bit against the plan, and re-plan to the next target."""
+        p_bit, t_bit = self.project_to_bit(m)
+        inc_b = math.degrees(math.acos(max(-1.0, min(1.0, t_bit[2]))))
+        azi_b = math.degrees(math.atan2(t_bit[1], t_bit[0])) % 360.0
+        k = int(np.argmin(np.linalg.norm(self._plan_pos - p_bit, axis=1)))
+        to_plan = self._plan_pos[k] - p_bit
+        remaining = [
+            t
+            for t, md in zip(self.plan.targets, self.plan.target_md, strict=True)
+            if md > m.hole_depth + 5.0
+        ]
+        entry = {
+            "md": m.hole_depth,
+            "distance_to_plan_m": float(np.linalg.norm(to_plan)),
+            "direction_to_plan_deg": float(
+                math.degrees(math.atan2(to_plan[1], to_plan[0])) % 360.0
+            ),
+            "bit_inc": inc_b,
+            "bit_azi": azi_b,
+        }
+        if remaining:
+            from drillsim.trajectory.planner import curve_hold
+
+            _, _, _, r_max = curve_hold(
+                p_bit, t_bit, remaining[0].position, 30.0 / math.radians(self.scenario.well.dls_max)
+            )
+            entry["dls_to_next_target"] = math.degrees(30.0 / r_max) if r_max > 0 else math.inf
+            try:
+                plan = plan_trajectory(
+                    TieIn(m.hole_depth, p_bit[2], p_bit[0], p_bit[1], inc_b, azi_b),
+                    remaining,
+                    self.scenario.well.dls_max,
+                    hold_after=self.plan.total_depth - self.plan.target_md[-1],
+                    step=10.0,
+                )
+                fine = plan.survey.resample(1.0)
+                self._active_md, self._active_pos = fine.md, fine.positions
+                self.active_plan = plan
+                entry["replanned"] = True
+            except UnreachableTargetError as exc:
+                entry["replanned"] = False
+                entry["closest_approach_m"] = exc.closest_approach
+                self.events.append((m.time, "target", str(exc)))
+        self.events.append(
+            (
+                m.time,
+                "survey",
+                json.dumps(
+                    {k: round(v, 3) if isinstance(v, float) else v for k, v in entry.items()}
+                ),
+            )
+        )
+
+    def _attitude_target(self, m: Measurements, lookahead: float):
+        """The active plan's direction at ``lookahead`` m ahead of the bit (inc, azi) [deg]."""
+        md = min(m.hole_depth + lookahead, float(self._active_md[-1]))
+        k = min(int(np.searchsorted(self._active_md, md)), self._active_md.size - 1)
+        j = max(k - 1, 0)
+        d = self._active_pos[k] - self._active_pos[j] if k > j else np.array([0.0, 0.0, 1.0])
+        d = d / np.linalg.norm(d)
+        return (
+            math.degrees(math.acos(max(-1.0, min(1.0, d[2])))),
+            math.degrees(math.atan2(d[1], d[0])) % 360.0,
+        )
+
+    def _steer_feedback(self, m: Measurements):
+        sv = self._survey
+        inc = m.mwd_inc if math.isfinite(m.mwd_inc) else sv.inc[-1]
+        azi = m.mwd_azi if math.isfinite(m.mwd_azi) else sv.azi[-1]
+        inc_t, azi_t = self._attitude_target(m, 15.0)
+        if self.steering == "areas":
+            return self._areas.command(inc, azi, inc_t, azi_t)
+        ds = 0.0 if self._last_md is None else max(m.hole_depth - self._last_md, 0.0)
+        self._last_md = m.hole_depth
+        return self._pi.command(inc, azi, inc_t, azi_t, ds)
 
     def _steer(self, m: Measurements):
+        if self.steering != "pursuit":
+            return self._steer_feedback(m)
         sv = self._survey
         inc = m.mwd_inc if math.isfinite(m.mwd_inc) else sv.inc[-1]
         azi = m.mwd_azi if math.isfinite(m.mwd_azi) else sv.azi[-1]
@@ -101,9 +225,9 @@ class RoadmapDriller:
         t_last = _tangent(sv.inc[-1], sv.azi[-1])
         ahead = max(m.hole_depth - sv.md[-1], 0.0)
         p_bit = np.array([sv.north[-1], sv.east[-1], sv.tvd[-1]]) + ahead * 0.5 * (t_last + t_now)
-        md_aim = min(m.hole_depth + self.lookahead, self.plan.total_depth)
-        k = min(int(np.searchsorted(self._plan_md, md_aim)), self._plan_md.size - 1)
-        p_aim = self._plan_pos[k]  # the plan sampled every metre
+        md_aim = min(m.hole_depth + self.lookahead, float(self._active_md[-1]))
+        k = min(int(np.searchsorted(self._active_md, md_aim)), self._active_md.size - 1)
+        p_aim = self._active_pos[k]  # the active (re-planned) path sampled every metre
         want = p_aim - p_bit
         norm = np.linalg.norm(want)
         if norm < 1e-6:
@@ -139,11 +263,37 @@ class RoadmapDriller:
         if self._stand_start is None:
             return tf, 0.0
         sliding = m.hole_depth - self._stand_start < self._slide_len
-        return self.toolface, 1.0 if sliding else 0.0
+        if sliding and m.rig_state == 2 and math.isfinite(m.mwd_toolface):
+            # trim the estimate by the MWD toolface (delayed 20 s, the tool lags 30 s more):
+            # an integral with a 100 s time constant, slower than both
+            err = (m.mwd_toolface - self.toolface + 180.0) % 360.0 - 180.0
+            self._tf_trim += 0.01 * err
+        self._tf_set = (self.toolface + self._windup_estimate(m, sliding) - self._tf_trim) % 360.0
+        return self._tf_set, 1.0 if sliding else 0.0
+
+    def _windup_estimate(self, m: Measurements, sliding: bool) -> float:
+        """The string's twist under the motor's reactive torque, from what the rig reads [deg].
+
+        As a directional driller does it: the motor's differential pressure is the standpipe
+        pressure on bottom less the one off bottom at the same flow; the motor's torque is
+        proportional to it (seed 7.6, ``TOB = T_max / dP_max dP``); the twist is
+        ``T L / (G J)`` of the drill pipe. The surface toolface is set that much to the right.
+        """
+        if m.rig_state in (3, 9) and m.spp > 0:
+            self._spp_off = m.spp
+        if not sliding or m.rig_state != 2 or self._spp_off is None:
+            return 0.0
+        bha = self.scenario.drill_string.bha
+        dp = max(m.spp - self._spp_off, 0.0)
+        torque = bha.max_torque / bha.max_dp * dp
+        pipe = self._pipe
+        length = max(m.hole_depth - self._bha_length, 0.0)
+        return math.degrees(torque * length / (pipe.material.shear_modulus * pipe.polar_moment))
 
     def step(self, m: Measurements) -> Setpoints:
         """The next setpoints for these readings."""
-        self._add_surveys(m.surveys)
+        if self._add_surveys(m.surveys):
+            self._replan(m)
         road = self.scenario.roadmap[0]
         for r in self.scenario.roadmap:
             if r.from_md <= m.hole_depth:
@@ -151,6 +301,7 @@ class RoadmapDriller:
         tf, ratio = self._steer(m)
         if self.is_motor:
             tf, ratio = self._slide_plan(m, tf, ratio)
+        self._cmd = (tf, ratio)
         self._prev_state = m.rig_state
         rop_max = road.rop_max if road.rop_max is not None else 0.05
         return Setpoints(

@@ -110,7 +110,13 @@ def _row(m, truth, bit_diameter):
 
 
 def run_scenario(
-    scenario, store_dir="drillsim-runs", *, controller=None, realtime=None, progress=None
+    scenario,
+    store_dir="drillsim-runs",
+    *,
+    controller=None,
+    realtime=None,
+    progress=None,
+    steering: str = "pursuit",
 ) -> RunResult:
     """Drill a scenario to TD with a controller (the roadmap driller by default).
 
@@ -125,6 +131,9 @@ def run_scenario(
         Pace the run at this many times the wall clock (1 = live); as fast as possible if None.
     progress : callable, optional
         Called as ``progress(simulator, measurements)`` about once a simulated minute.
+    steering : {"pursuit", "pi", "areas"}
+        The built-in driller's steering: pursuit of the (re-planned) path, the PI attitude
+        controller with feedback linearisation, or the steering areas.
     """
     sc = load_scenario(scenario)
     text = (
@@ -135,7 +144,7 @@ def run_scenario(
     store = RunStore(store_dir)
     writer = store.new_run(sc.name, text, CHANNELS)
     sim = Simulator(sc)
-    ctl = controller or RoadmapDriller(sc)
+    ctl = controller or RoadmapDriller(sc, steering=steering)
     m = sim.reset()
     wall0 = time.perf_counter()
     log_every = max(1, round(1.0 / (sc.sensors.rate * sim.dt)))
@@ -165,6 +174,12 @@ def run_scenario(
                 t_e, kind, msg = sim.events[n_events]
                 writer.event(t_e, kind, msg)
                 n_events += 1
+            ctl_events = getattr(ctl, "events", None)
+            if ctl_events:
+                for t_e, kind, msg in ctl_events:
+                    writer.event(t_e, kind, msg)
+                    n_events += 1
+                ctl_events.clear()
             if k % log_every == 0:
                 writer.sample(m.time, _row(m, truth, sc.bit.diameter))
             k += 1

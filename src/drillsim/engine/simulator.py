@@ -26,8 +26,9 @@ import numpy as np
 from drillsim.bit.models import drillbotics_si
 from drillsim.bit.motor import MudMotor
 from drillsim.bit.rock import confined_compressive_strength
+from drillsim.bit.steerability import torsional_windup
+from drillsim.directional.response import advance_direction
 from drillsim.directional.tendency import bent_motor_build_rate, push_the_bit_dls
-from drillsim.directional.toolface import toolface_frame
 from drillsim.drillstring import G
 from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
 from drillsim.dynamics.laws import ConstantSpeed
@@ -70,6 +71,7 @@ _CONNECTION = ("pick_up", "pumps_off", "slips", "pumps_on", "survey", "to_bottom
 _CONN_CODE = {"pick_up": 4, "pumps_off": 5, "slips": 6, "pumps_on": 7, "survey": 8, "to_bottom": 9}
 _PICK_UP = 3.0  # the bit is lifted this far off bottom for a connection [m]
 _RSS_DROP = 2.4e6  # pressure drop across the RSS [Pa] (350 psi)
+_DROP = 0.1  # the BHA's drop tendency alpha [deg/30 m] (seed 8: DR = alpha sin(inc))
 _BUCKET = 5.0  # the string geometry and hydraulics are rebuilt every this much new hole [m]
 
 
@@ -593,29 +595,43 @@ class Simulator:
         else:
             self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
 
+    def windup(self) -> float:
+        """Twist of the string under the motor's reactive torque while sliding [deg].
+
+        ``Theta = T L / (G J)`` of the drill pipe (seed 9.1) with ``T`` the torque on bit: the
+        motor turns the bit to the right and twists the string to the left, so the toolface
+        at the bit lags the one set at the surface by ``Theta`` (the string's static friction
+        is neglected -- the upper bound of the offset).
+        """
+        pipe = self.string.to_depth(self.hole_depth).components[-1]
+        return torsional_windup(
+            self.tob, pipe.length, pipe.material.shear_modulus, pipe.polar_moment
+        )
+
     def _extend(self, ds, sp, sliding):
         """Grow the hole by ``ds`` [m] from the bit, bending as the BHA, bit and rock make it."""
         if ds <= 0:
             return
         lag = self.toolface_lag
-        err = (sp.toolface - self.toolface + 180.0) % 360.0 - 180.0
+        demand = sp.toolface
+        if self.is_motor and sliding:
+            demand = (demand - self.windup()) % 360.0  # the reactive torque twists it back
+        err = (demand - self.toolface + 180.0) % 360.0 - 180.0
         self.toolface = (self.toolface + err * (1.0 - math.exp(-self.dt / lag))) % 360.0
         if self.is_motor:
             ratio = 1.0 if sliding else 0.0
         else:
             ratio = min(max(sp.steering_ratio, 0.0), 1.0)
-        kappa = math.radians(ratio * self.dls_max / 30.0)  # rad/m
-        walk = math.radians(self.formation.walk_rate / 30.0)
-        h, r = toolface_frame(self.tangent)
-        tf = math.radians(self.toolface)
-        # drop tendency of a pendulum-free BHA: alpha sin(inc), alpha = 0.1 deg/30 m
-        inc_now = math.acos(max(-1.0, min(1.0, self.tangent[2])))
-        drop = math.radians(0.1 / 30.0) * math.sin(inc_now)
-        bend = (
-            kappa * (math.cos(tf) * h + math.sin(tf) * r) + walk * math.sin(inc_now) * r - drop * h
+        # seed 8's tool response in vector form; a drop tendency of 0.1 deg/30 m sin(inc)
+        t_new = advance_direction(
+            self.tangent,
+            ds,
+            ratio,
+            self.dls_max,
+            self.toolface,
+            walk=self.formation.walk_rate,
+            drop=_DROP,
         )
-        t_new = self.tangent + bend * ds
-        t_new /= np.linalg.norm(t_new)
         # minimum-curvature step for the course from the old to the new tangent
         dot = max(-1.0, min(1.0, float(self.tangent @ t_new)))
         beta = math.acos(dot)
@@ -690,10 +706,16 @@ class Simulator:
         inc, azi = self._inc_azi_at(md)
         n_inc = float(self.rng.normal(0.0, s.inc_noise))
         n_azi = float(self.rng.normal(0.0, s.azi_noise))
-        # QC: a station whose error exceeds 3 sigma fails the gravity / magnetic checks
-        accepted = abs(n_inc) <= 3 * max(s.inc_noise, 1e-9) and abs(n_azi) <= 3 * max(
-            s.azi_noise, 1e-9
-        )
+        # QC against the reference field (MWD practice): the measured total gravity, total
+        # magnetic field and dip must agree with the reference within 3 sigma of the sensor
+        # noise (1 mg, 100 nT, 0.1 deg); now and then a magnetic hot spot in the BHA adds a
+        # bias of 500 nT, and the station fails its magnetic check
+        g_err = float(self.rng.normal(0.0, 1e-3))
+        b_err = float(self.rng.normal(0.0, 100.0)) + (500.0 if self.rng.random() < 0.03 else 0.0)
+        dip_err = float(self.rng.normal(0.0, 0.1))
+        accepted = abs(g_err) <= 3e-3 and abs(b_err) <= 300.0 and abs(dip_err) <= 0.3
+        if abs(b_err) > 300.0:
+            n_azi += b_err / 50_000.0 * 57.3  # a bad field turns straight into azimuth error
         station = (md, min(max(inc + n_inc, 0.0), 180.0), (azi + n_azi) % 360.0, accepted)
         self.pending_surveys.append((self.t + s.mwd_delay, station))
         self.last_survey_md = self.hole_depth

@@ -1,0 +1,89 @@
+import math
+
+import numpy as np
+import pytest
+
+from drillsim.directional.control import PIAttitudeController, SteeringAreas, loop_margins
+from drillsim.directional.response import advance_direction, tool_response_rates
+from drillsim.trajectory import tangent
+
+
+def inc_azi(t):
+    return (math.degrees(math.acos(t[2])), math.degrees(math.atan2(t[1], t[0])) % 360.0)
+
+
+def test_rates_follow_the_seed():
+    rop, dls = 30 / 3600, 4.0
+    dinc, dazi, dtf = tool_response_rates(30.0, 0.0, 40.0, 0.5, rop, dls, toolface_lag=20.0)
+    assert dinc == pytest.approx(rop / 30 * 0.5 * dls)  # all the curvature builds at TF 0
+    assert dazi == pytest.approx(0.0, abs=1e-15)
+    assert dtf == pytest.approx(40.0 / 20.0)
+    _, dazi, _ = tool_response_rates(30.0, 90.0, 90.0, 1.0, rop, dls)
+    # azimuth rate is the curvature over sin(Inc): twice as fast at 30 deg
+    assert dazi == pytest.approx(rop / 30 * dls / 0.5)
+    with pytest.raises(ValueError, match="near vertical"):
+        tool_response_rates(0.0, 0.0, 0.0, 1.0, rop, dls)
+
+
+def test_vector_form_agrees_with_the_rates_and_is_smooth_through_vertical():
+    # at 30 deg, 1 m at TF 90 (right) with SR 1 and DLS 3: azimuth grows by the rate x time
+    t0 = tangent(30.0, 100.0)
+    t1 = advance_direction(t0, 1.0, 1.0, 3.0, 90.0)
+    inc1, azi1 = inc_azi(t1)
+    assert azi1 - 100.0 == pytest.approx(3.0 / 30.0 / 0.5, rel=1e-3)
+    assert inc1 == pytest.approx(30.0, abs=1e-3)
+    # from vertical, magnetic toolface 90 (east) kicks off towards azimuth 90; past 5 deg the
+    # toolface is gravity toolface, and 0 (high side) builds on in the same direction
+    t = np.array([0.0, 0.0, 1.0])
+    steps = 0
+    while inc_azi(t)[0] < 5.0:
+        t = advance_direction(t, 1.0, 1.0, 3.0, 90.0)
+        steps += 1
+    assert steps == pytest.approx(50, abs=1)  # 5 deg at 3 deg/30 m
+    for _ in range(50):
+        t = advance_direction(t, 1.0, 1.0, 3.0, 0.0)
+    inc, azi = inc_azi(t)
+    assert inc == pytest.approx(10.0, abs=0.15) and azi == pytest.approx(90.0, abs=0.5)
+
+
+def test_walk_and_drop_act_per_length():
+    t0 = tangent(60.0, 0.0)
+    t1 = advance_direction(t0, 30.0, 0.0, 3.0, 0.0, walk=1.0)
+    assert inc_azi(t1)[1] == pytest.approx(1.0, rel=1e-2)  # 1 deg/30 m of walk over 30 m
+    t2 = advance_direction(t0, 30.0, 0.0, 3.0, 0.0, drop=1.0)
+    assert inc_azi(t2)[0] == pytest.approx(60.0 - math.sin(math.radians(60.0)), rel=1e-3)
+
+
+def test_steering_areas():
+    areas = SteeringAreas(0.2, 0.2, 2.0, 2.0)
+    assert areas.command(30.0, 50.0, 30.1, 50.0) == (0.0, 0.0)  # inside: hold
+    tf, sr = areas.command(30.0, 50.0, 35.0, 50.0)  # well outside: full, towards the high side
+    assert tf == pytest.approx(0.0) and sr == 1.0
+    tf, sr = areas.command(30.0, 50.0, 30.0, 50.0 + 1.1 / math.sin(math.radians(30.0)))
+    assert tf == pytest.approx(90.0) and sr == pytest.approx(0.5, abs=0.01)
+    with pytest.raises(ValueError, match="inner < outer"):
+        SteeringAreas(2.0, 2.0, 1.0, 1.0)
+
+
+def test_pi_linearisation_and_anti_windup():
+    pi = PIAttitudeController(1.0, 0.01, 4.0)
+    tf, sr = pi.command(30.0, 0.0, 31.0, 0.0, 0.0)
+    assert tf == pytest.approx(0.0) and sr == pytest.approx(0.25)  # U_DLS = kp * 1 deg
+    tf, _ = pi.command(30.0, 0.0, 30.0, -2.0, 0.0)
+    assert tf == pytest.approx(270.0)  # turn left
+    pi.reset()
+    for _ in range(1000):  # a huge error saturates the tool: the integral must not wind up
+        pi.command(30.0, 0.0, 60.0, 0.0, 1.0)
+    assert pi.i_inc == 0.0
+
+
+def test_loop_margins_of_the_default_gains():
+    m = loop_margins(1.0, 0.005, 30 / 3600, 20.0, 60.0, 12.0)
+    # the driller's default gains: robust with the lag and both delays (docs/directional.md)
+    assert m["phase_margin"] > 45.0 and m["gain_margin"] > 3.0
+    # the spatial loop barely depends on ROP: margins within 10 % from 10 to 60 m/h
+    slow = loop_margins(1.0, 0.005, 10 / 3600, 20.0, 60.0, 12.0)
+    fast = loop_margins(1.0, 0.005, 60 / 3600, 20.0, 60.0, 12.0)
+    assert slow["phase_margin"] == pytest.approx(fast["phase_margin"], rel=0.1)
+    aggressive = loop_margins(4.0, 0.05, 30 / 3600, 20.0, 60.0, 12.0)
+    assert aggressive["phase_margin"] < m["phase_margin"]
