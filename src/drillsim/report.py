@@ -104,30 +104,24 @@ def write_report(store, run_id: int, path) -> Path:
         fig.tight_layout()
         figs.append((f"{xname.capitalize()} logs", _png(fig)))
 
-    # broomstick with the simulated hookloads
-    drilled = sim.plan.survey if not len(surv) else None
+    # broomstick on the definitive survey, with the simulated hookloads
     from drillsim.trajectory import minimum_curvature
 
-    sv = (
-        minimum_curvature(
-            surv["MD [m]"].to_numpy(), surv["Inc [deg]"].to_numpy(), surv["Azi [deg]"].to_numpy()
-        )
-        if drilled is None
-        else drilled
+    sv = minimum_curvature(
+        surv["MD [m]"].to_numpy(), surv["Inc [deg]"].to_numpy(), surv["Azi [deg]"].to_numpy()
     )
     model = StringModel(sv, sim.string, sim.wellbore, sc.mud.density)
     depths = np.linspace(max(sim.start_md, 100.0), float(sv.md[-1]), 12)
     fr = [0.1, 0.2, 0.3, 0.4]
     bs = model.broomstick(depths, fr)
     fig, ax = plt.subplots(figsize=(7, 6))
-    tw = sc.rig.drawworks.travelling_weight
     for i in range(len(fr)):
         ax.plot(bs["pickup"][i] / 1e3, depths, "C3", lw=0.8, alpha=0.4 + 0.15 * i)
         ax.plot(bs["slackoff"][i] / 1e3, depths, "C0", lw=0.8, alpha=0.4 + 0.15 * i)
     ax.plot(bs["rotating"][0] / 1e3, depths, "k", lw=1.2, label="rotating off bottom")
     rot = (log["rig_state [-]"] == 1) & (log["wob [N]"] < 1e3)
     ax.plot(
-        (log.loc[rot, "hookload [N]"] - 0 * tw) / 1e3,
+        log.loc[rot, "hookload [N]"] / 1e3,
         log.loc[rot, "bit_depth [m]"],
         "g.",
         ms=2,
