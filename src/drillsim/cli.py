@@ -518,7 +518,10 @@ def run(
     ),
     summary_json: Path = typer.Option(None, "--summary-json", help="Write the summary here."),
     exports: bool = typer.Option(True, help="Write CSV log, survey and HTML report after."),
-    steering: str = typer.Option("pursuit", help="Driller's steering: pursuit, pi or areas."),
+    steering: str = typer.Option(
+        "auto",
+        help="Driller's steering: auto (PI for an RSS, pursuit for a motor), pursuit, pi or areas.",
+    ),
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
@@ -554,9 +557,9 @@ def run(
                 simt=f"{m.time / 3600:.1f} h",
             )
 
-        if steering not in ("pursuit", "pi", "areas"):
+        if steering not in ("auto", "pursuit", "pi", "areas"):
             raise typer.BadParameter(
-                f"{steering!r}; use pursuit, pi or areas", param_hint="--steering"
+                f"{steering!r}; use auto, pursuit, pi or areas", param_hint="--steering"
             )
         result = run_scenario(
             sc if scenario != sc.name else scenario,

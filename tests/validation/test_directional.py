@@ -39,6 +39,6 @@ def test_doubled_walk_and_noise_still_within_10_m(tmp_path, name):
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 10.0, s["targets"]
 
 
-def test_pi_steering_hits_the_targets(tmp_path):
-    s = run_scenario("default", tmp_path, steering="pi").summary
+def test_pursuit_steering_hits_the_targets(tmp_path):
+    s = run_scenario("default", tmp_path, steering="pursuit").summary
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]

@@ -134,3 +134,15 @@ def test_sigkill_keeps_what_was_committed(tmp_path):
     assert len(log) >= samples  # nothing committed was lost
     # the log is whole: one row per simulated second, no gap, up to the last commit
     assert np.allclose(np.diff(log.index.to_numpy()), 1.0)
+
+
+def test_every_event_is_recorded(tmp_path):
+    from drillsim.engine import run_scenario
+
+    res = run_scenario("short", tmp_path)
+    st = RunStore(tmp_path)
+    kinds = [k for _, k, _ in st.events(res.run_id)]
+    # the simulator's events (each connection, TD) and the driller's (each survey report)
+    assert kinds.count("connection") >= 4 and kinds.count("td") == 1
+    assert kinds.count("survey") >= 3
+    assert res.summary["events"] == len(kinds)

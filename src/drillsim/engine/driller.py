@@ -40,16 +40,20 @@ class RoadmapDriller:
     lookahead : float, optional
         Distance along the path ahead of the bit that pursuit aims at [m]: 60 m for an RSS,
         40 m for a bent motor by default.
-    steering : {"pursuit", "pi", "areas"}
-        Pursuit of the re-planned path, the PI attitude controller, or the steering areas.
+    steering : {"auto", "pursuit", "pi", "areas"}
+        Pursuit of the re-planned path, the PI attitude controller, or the steering areas;
+        ``auto`` (default) takes PI for an RSS and pursuit for a bent motor.
     """
 
-    def __init__(
-        self, scenario: Scenario, lookahead: float | None = None, steering: str = "pursuit"
-    ):
-        if steering not in ("pursuit", "pi", "areas"):
-            raise ValueError(f"steering must be 'pursuit', 'pi' or 'areas'; got {steering!r}")
-        self.steering = steering
+    def __init__(self, scenario: Scenario, lookahead: float | None = None, steering: str = "auto"):
+        if steering not in ("auto", "pursuit", "pi", "areas"):
+            raise ValueError(
+                f"steering must be 'auto', 'pursuit', 'pi' or 'areas'; got {steering!r}"
+            )
+        motor = scenario.drill_string.bha.type == "bent_motor"
+        # auto: PI attitude control for an RSS (continuous steering), pursuit for a motor
+        # (discrete slides, planned per stand) -- the more accurate of the two for each tool
+        self.steering = ("pursuit" if motor else "pi") if steering == "auto" else steering
         self.scenario = scenario
         from drillsim.wells.default import build_well
 

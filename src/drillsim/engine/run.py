@@ -116,7 +116,7 @@ def run_scenario(
     controller=None,
     realtime=None,
     progress=None,
-    steering: str = "pursuit",
+    steering: str = "auto",
 ) -> RunResult:
     """Drill a scenario to TD with a controller (the roadmap driller by default).
 
@@ -131,9 +131,10 @@ def run_scenario(
         Pace the run at this many times the wall clock (1 = live); as fast as possible if None.
     progress : callable, optional
         Called as ``progress(simulator, measurements)`` about once a simulated minute.
-    steering : {"pursuit", "pi", "areas"}
+    steering : {"auto", "pursuit", "pi", "areas"}
         The built-in driller's steering: pursuit of the (re-planned) path, the PI attitude
-        controller with feedback linearisation, or the steering areas.
+        controller with feedback linearisation, or the steering areas; ``auto`` takes PI for
+        an RSS and pursuit for a bent motor.
     """
     sc = load_scenario(scenario)
     text = (
@@ -154,6 +155,7 @@ def run_scenario(
     drilled = 0.0
     violations = 0
     n_events = 0
+    n_sim_events = 0
     try:
         while not m.done:
             sp = ctl.step(m)
@@ -170,9 +172,10 @@ def run_scenario(
                 violations += 1
             for st in m.surveys:
                 writer.survey(m.time, *st)
-            while sim.events[n_events:]:
-                t_e, kind, msg = sim.events[n_events]
+            while n_sim_events < len(sim.events):
+                t_e, kind, msg = sim.events[n_sim_events]
                 writer.event(t_e, kind, msg)
+                n_sim_events += 1
                 n_events += 1
             ctl_events = getattr(ctl, "events", None)
             if ctl_events:
