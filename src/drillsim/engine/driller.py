@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from drillsim.bit.steerability import torsional_windup
 from drillsim.directional.control import PIAttitudeController, SteeringAreas
 from drillsim.directional.response import advance_direction
 from drillsim.directional.toolface import toolface_frame
@@ -292,16 +293,13 @@ class RoadmapDriller:
         torque = bha.max_torque / bha.max_dp * dp
         pipe = self._pipe
         length = max(m.hole_depth - self._bha_length, 0.0)
-        return math.degrees(torque * length / (pipe.material.shear_modulus * pipe.polar_moment))
+        return torsional_windup(torque, length, pipe.material.shear_modulus, pipe.polar_moment)
 
     def step(self, m: Measurements) -> Setpoints:
         """The next setpoints for these readings."""
         if self._add_surveys(m.surveys):
             self._replan(m)
-        road = self.scenario.roadmap[0]
-        for r in self.scenario.roadmap:
-            if r.from_md <= m.hole_depth:
-                road = r
+        road = self.scenario.roadmap_at(m.hole_depth)
         tf, ratio = self._steer(m)
         if self.is_motor:
             tf, ratio = self._slide_plan(m, tf, ratio)

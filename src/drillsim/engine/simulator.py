@@ -302,6 +302,8 @@ class Simulator:
         # drillsim.mechanics.torque_drag; the per-step call skips the argument checks)
         self._td_geom = (g.md, *_geometry_kernel(g.inc, g.azi))
         self._td_props = (g.buoyed_weight, g.friction, g.radius)
+        # off-bottom rotating weight: depends on the hole only, the WOB reference of the rig
+        self._rotating_weight = self._loads("rotating", 0.0, 0.0)[0]
         mode = "sliding" if self.is_motor else "drilling"
         self.max_wob = self.string_model.max_wob(depth, mode, wob_cap=1.0e6)
         drive = self.motor_dp_fn if self.is_motor else _RSS_DROP
@@ -330,19 +332,17 @@ class Simulator:
                 current = f
         return current
 
-    def _roadmap_limits(self, md):
-        step = self.scenario.roadmap[0]
-        for r in self.scenario.roadmap:
-            if r.from_md <= md:
-                step = r
-        return step
-
     def _severity(self, wob, rpm):
         """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid)."""
         if rpm <= 0 or wob <= 0:
             return 0.0
+        # grid: every 30 m of hole (6 buckets), per formation, 10 kN of WOB, 10 rev/min
         key = (self._bucket // 6, self.formation.name, round(wob / 10e3), round(rpm / 10.0))
         if key not in self._sss_cache:
+            # the bit's kinetic friction is the DSATS mu (formation x bit aggressiveness); at
+            # rest it is 1.6 times that -- the static/kinetic ratio of the velocity-weakening
+            # law that puts stick-slip at low RPM and high WOB (docs/dynamics.md); the
+            # Stribeck speed is 30 rev/min; 30 s per point, the SSS map's duration
             law = BitRockFriction(
                 max(key[2], 0.5) * 10e3,
                 self.scenario.bit.diameter,
@@ -373,7 +373,7 @@ class Simulator:
             self._start_connection()
         if self.connection is not None:
             sp = self._connection_setpoints(sp)
-        limits = self._roadmap_limits(self.hole_depth)
+        limits = self.scenario.roadmap_at(self.hole_depth)
         # equipment: what the top drive, pumps and drawworks can deliver
         rpm, c = self.top_drive.limit_rpm(
             sp.rpm if not (self.is_motor and sp.steering_ratio >= 0.5) else 0.0
@@ -407,7 +407,7 @@ class Simulator:
         self.flow = flow
         # string_mechanics: first-order WOB transfer (the drill-off response of the string)
         on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and wob_req > 0
-        tau = 20.0
+        tau = 20.0  # [s] time constant of the drill-off (WOB transfer) response of the string
         target_wob = wob_req if on_bottom else 0.0
         self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / tau))
         sliding = self.is_motor and sp.steering_ratio >= 0.5
@@ -453,7 +453,9 @@ class Simulator:
             rop = rop_cap
             clipped.append("rop")
         self.sss = self._severity(self.wob, rpm) if (on_bottom and not sliding) else 0.0
-        omega1 = 0.2  # first torsional mode of a ~3 km string [Hz]
+        # [Hz] first torsional mode of the string: 0.21 Hz for the default well's 3.3 km
+        # (natural_frequencies of its lumped model); the stick-slip cycle runs near it
+        omega1 = 0.2
         bit_rpm = max(
             bit_rpm_mean * (1.0 + self.sss * math.sin(2 * math.pi * omega1 * self.t)), 0.0
         )
@@ -466,7 +468,7 @@ class Simulator:
                 else "slackoff"
             )
         hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
-        rob, _ = self._loads("rotating", 0.0, 0.0)
+        rob = self._rotating_weight
         # viscous drag of the mud on the rotating string (the torsional model's damping)
         surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
         if rpm <= 0:
@@ -584,15 +586,13 @@ class Simulator:
         return max(stand + 2.0 - (self.bit_depth - self.stand_start), 0.0)
 
     def _move_block(self, sp, dt):
-        v = self.drawworks.max_block_speed * 0.2
+        v = self.drawworks.max_block_speed * 0.2  # the driller moves the block at a fifth [m/s]
         stage = self.connection[0][0] if self.connection is not None else None
-        if stage == "pick_up":
-            self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
-        elif stage is not None and stage != "to_bottom":
-            pass
-        elif sp.on_bottom:
+        if stage not in (None, "pick_up", "to_bottom"):
+            return  # in slips or circulating at the connection: the block stands still
+        if (stage is None and sp.on_bottom) or stage == "to_bottom":
             self.bit_depth = min(self.bit_depth + v * dt, self.hole_depth)
-        else:
+        else:  # picking up, or held off bottom
             self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
 
     def windup(self) -> float:
@@ -603,10 +603,9 @@ class Simulator:
         at the bit lags the one set at the surface by ``Theta`` (the string's static friction
         is neglected -- the upper bound of the offset).
         """
-        pipe = self.string.to_depth(self.hole_depth).components[-1]
-        return torsional_windup(
-            self.tob, pipe.length, pipe.material.shear_modulus, pipe.polar_moment
-        )
+        pipe = self.string.components[-1]
+        length = max(self.hole_depth - self.string.bha_length, 0.0)
+        return torsional_windup(self.tob, length, pipe.material.shear_modulus, pipe.polar_moment)
 
     def _extend(self, ds, sp, sliding):
         """Grow the hole by ``ds`` [m] from the bit, bending as the BHA, bit and rock make it."""

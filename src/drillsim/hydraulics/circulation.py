@@ -218,7 +218,8 @@ class CirculationResult:
     ``standpipe_pressure`` (their sum, as the standpipe gauge reads it: the string and annulus
     hydrostatic heads balance, except for the cuttings). Per section (surface down):
     ``md_top``, ``md_bottom`` [m], ``annular_velocity``, ``pipe_velocity`` [m/s],
-    ``annulus_regime``, ``pipe_regime``, ``annulus_loss``, ``pipe_loss`` [Pa].
+    ``annulus_regime``, ``pipe_regime``, ``annulus_loss``, ``pipe_loss``,
+    ``tool_joint_out_loss``, ``tool_joint_in_loss`` [Pa].
     """
 
     flow_rate: float
@@ -243,7 +244,8 @@ class CirculationResult:
     mud_density: float
     cuttings_concentration: float
     cuttings_density: float
-    terms: dict = field(default_factory=dict)
+    tool_joint_out_loss: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    tool_joint_in_loss: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def annulus_regime(self) -> np.ndarray:
@@ -286,7 +288,9 @@ class CirculationResult:
     def annular_pressure(self, md) -> np.ndarray:
         """Circulating annular pressure at measured depths [Pa] (hydrostatic + friction + load)."""
         md = np.atleast_1d(np.asarray(md, dtype=float))
-        per = self.annulus_loss + self._tj_out_per
+        per = self.annulus_loss + (
+            self.tool_joint_out_loss if self.tool_joint_out_loss.size else 0.0
+        )
         cum = np.concatenate([[0.0], np.cumsum(per)])
         edges = np.concatenate([self.md_top[:1], self.md_bottom])
         tvd_edges = np.concatenate([self.tvd_top[:1], self.tvd_bottom])
@@ -306,10 +310,6 @@ class CirculationResult:
         if np.any(tvd <= 0):
             raise ValueError("ECD needs a depth below the surface (tvd > 0)")
         return self.annular_pressure(md) / (G * tvd)
-
-    @property
-    def _tj_out_per(self) -> np.ndarray:
-        return self.terms.get("tj_out_per", np.zeros_like(self.annulus_loss))
 
 
 def _regime_names(code, velocity):
@@ -465,5 +465,6 @@ class CirculatingSystem:
             mud_density=rho,
             cuttings_concentration=float(phi),
             cuttings_density=float(cuttings_density),
-            terms={"tj_out_per": tj_out, "tj_in_per": tj_in},
+            tool_joint_out_loss=tj_out,
+            tool_joint_in_loss=tj_in,
         )

@@ -326,6 +326,14 @@ class Scenario(_Model):
     controller: ControllerSpec = ControllerSpec()
     simulation: SimulationSpec = SimulationSpec()
 
+    def roadmap_at(self, md: float) -> RoadmapStep:
+        """The roadmap step in force at a measured depth [m]."""
+        step = self.roadmap[0]
+        for r in self.roadmap:
+            if r.from_md <= md:
+                step = r
+        return step
+
     @model_validator(mode="after")
     def _consistency(self):
         tops = [s.top for s in self.hole]
