@@ -302,9 +302,7 @@ def natural_frequencies(inertia, stiffness) -> np.ndarray:
     return np.sqrt(np.maximum(w2, 0.0)) / (2.0 * math.pi)
 
 
-def stable_time_step(
-    inertia, stiffness, damping=0.0, *, contact_torque=0.0, contact_speed=0.1, bit=None
-) -> float:
+def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
     """The step ``dt=None`` chooses [s] (module docstring).
 
     ``0.1 / w_max`` for the elastic chain; the viscous and contact damping are integrated
