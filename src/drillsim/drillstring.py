@@ -22,6 +22,7 @@ __all__ = [
     "DrillString",
     "Material",
     "StringSample",
+    "axial_stiffness",
     "buoyed_weight",
 ]
 
@@ -309,3 +310,33 @@ def buoyed_weight(weight_in_air, steel_area, inner_area, mud_density_out, mud_de
     a_s = as_array("steel_area", steel_area, lo=0.0, unit="m^2", ndim=None)
     a_i = as_array("inner_area", inner_area, lo=0.0, unit="m^2", ndim=None)
     return w - rho_o * G * (a_s + a_i) + rho_i * G * a_i
+
+
+def axial_stiffness(string: DrillString, bit_depth: float) -> float:
+    """Axial stiffness of the string between the hook and the bit [N/m].
+
+    The components are springs in series::
+
+        K_ax = 1 / sum_i L_i / (E_i A_i)
+
+    with ``A_i`` the length-averaged steel area (tool joints included). It sets how fast the
+    WOB builds when the block is lowered faster than the bit drills,
+    ``dWOB/dt = K_ax (v_block - ROP)`` -- the physics of an autodriller's block control and of
+    a drill-off test. Wall friction, which makes the transfer of a deviated string slower,
+    is neglected.
+
+    Parameters
+    ----------
+    string : DrillString
+    bit_depth : float
+        Bit depth [m], > 0: the top component is sized to reach it.
+
+    Examples
+    --------
+    >>> pipe = Component("drill_pipe", 0.127, 0.1086, 1000.0)
+    >>> round(axial_stiffness(DrillString((pipe,)), 1000.0) / 1e3)  # E A / L, 3.4e-3 m^2
+    705
+    """
+    s = string.to_depth(bit_depth)
+    compliance = sum(c.length / (c.material.youngs_modulus * c.steel_area) for c in s.components)
+    return 1.0 / compliance

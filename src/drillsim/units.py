@@ -97,6 +97,8 @@ KINDS: dict[str, str] = {
     "moment_of_inertia": "m**4",
     "mass_moment_of_inertia": "kg*m**2",
     "stiffness_torsional": "N*m/rad",
+    "force_rate": "N/s",
+    "rotary_acceleration": "rpm/s",
     "dimensionless": "",
 }
 
@@ -122,6 +124,7 @@ SYSTEMS: dict[str, dict[str, str]] = {
         "viscosity": "cP",
         "power": "hp",
         "temperature": "degF",
+        "force_rate": "klbf/min",
     },
     "metric": {
         **KINDS,
@@ -138,6 +141,7 @@ SYSTEMS: dict[str, dict[str, str]] = {
         "viscosity": "cP",
         "power": "kW",
         "temperature": "degC",
+        "force_rate": "kN/min",
     },
 }
 

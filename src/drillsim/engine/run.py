@@ -50,6 +50,23 @@ CHANNELS = (
     ("steering_ratio", "-"),
     ("max_wob", "N"),
     ("clipped", "-"),
+    ("wob_setpoint", "N"),
+    ("rpm_setpoint", "rpm"),
+    ("active_limiter", "-"),
+    ("alarm", "-"),
+    ("mitigation", "-"),
+    ("soft_torque", "-"),
+    ("esc_objective", "-"),
+)
+#: Channels a controller reports in its ``status`` (zero for one that has none).
+CONTROLLER_CHANNELS = (
+    "wob_setpoint",
+    "rpm_setpoint",
+    "active_limiter",
+    "alarm",
+    "mitigation",
+    "soft_torque",
+    "esc_objective",
 )
 _CLIP_BITS = {"rpm": 1, "wob": 2, "flow": 4, "rop": 8, "torque": 16}
 
@@ -63,7 +80,7 @@ class RunResult:
     store: Path
 
 
-def _row(m, truth, bit_diameter):
+def _row(m, truth, bit_diameter, status):
     mse = (
         mechanical_specific_energy(
             truth["wob"], truth["bit_rpm"], truth["tob"], m.rop, bit_diameter
@@ -106,6 +123,7 @@ def _row(m, truth, bit_diameter):
         truth["steering_ratio"],
         truth["max_wob"],
         clipped,
+        *(status.get(k, 0.0) for k in CONTROLLER_CHANNELS),
     )
 
 
@@ -117,8 +135,11 @@ def run_scenario(
     realtime=None,
     progress=None,
     steering: str = "auto",
+    driller: str | None = None,
+    mitigation: bool | None = None,
+    warm_start: int | None = None,
 ) -> RunResult:
-    """Drill a scenario to TD with a controller (the roadmap driller by default).
+    """Drill a scenario to TD with a controller.
 
     Parameters
     ----------
@@ -127,6 +148,8 @@ def run_scenario(
     store_dir : str or Path
         Folder of the run store.
     controller : object with ``step(measurements) -> setpoints``, optional
+        An outside controller; if given, ``driller``, ``mitigation`` and ``warm_start`` are
+        not used.
     realtime : float, optional
         Pace the run at this many times the wall clock (1 = live); as fast as possible if None.
     progress : callable, optional
@@ -135,6 +158,14 @@ def run_scenario(
         The built-in driller's steering: pursuit of the (re-planned) path, the PI attitude
         controller with feedback linearisation, or the steering areas; ``auto`` takes PI for
         an RSS and pursuit for a bent motor.
+    driller : {"auto", "roadmap"}, optional
+        ``auto``: autodriller + optimiser + mitigation (:class:`drillsim.automation.
+        AutoDriller`); ``roadmap``: the fixed-parameter roadmap driller. The scenario's
+        ``controller.driller`` if None.
+    mitigation : bool, optional
+        Run the mitigation protocols (auto driller); the scenario's setting if None.
+    warm_start : int, optional
+        Run id in the same store whose optimiser results start the optimiser per formation.
     """
     sc = load_scenario(scenario)
     text = (
@@ -142,20 +173,53 @@ def run_scenario(
         if isinstance(scenario, str) and scenario == sc.name
         else _dump_yaml(sc)
     )
+    kind = driller or sc.controller.driller
+    if kind not in ("auto", "roadmap"):
+        raise ValueError(f"driller must be 'auto' or 'roadmap'; got {kind!r}")
     store = RunStore(store_dir)
-    writer = store.new_run(sc.name, text, CHANNELS)
+    ws = None
+    if warm_start is not None and controller is None:
+        if kind != "auto":
+            store.close()
+            raise ValueError("--warm-start needs the auto driller (--driller auto)")
+        try:
+            ws = store.optimiser_results(int(warm_start))
+        except ValueError:
+            store.close()
+            raise
+    if controller is not None:
+        ctl = controller
+        extra = {"driller": type(controller).__name__}
+    elif kind == "auto":
+        from drillsim.automation import AutoDriller
+
+        ctl = AutoDriller(sc, steering=steering, mitigation=mitigation, warm_start=ws)
+        extra = {
+            "driller": "auto",
+            "mitigation": ctl.mitigation_on,
+            "warm_start": warm_start,
+            "automation": sc.controller.automation.model_dump(mode="json"),
+        }
+    else:
+        ctl = RoadmapDriller(sc, steering=steering)
+        extra = {"driller": "roadmap"}
+    writer = store.new_run(sc.name, text, CHANNELS, extra=extra)
     sim = Simulator(sc)
-    ctl = controller or RoadmapDriller(sc, steering=steering)
     m = sim.reset()
     wall0 = time.perf_counter()
     log_every = max(1, round(1.0 / (sc.sensors.rate * sim.dt)))
+    threshold = sc.controller.automation.sss_threshold
     k = 0
     state = "finished"
     on_bottom_time = 0.0
+    rotating_time = 0.0
+    stick_slip_time = 0.0
     drilled = 0.0
     violations = 0
     n_events = 0
     n_sim_events = 0
+    status = {}
+    results = getattr(ctl, "optimiser_results", None)
     try:
         while not m.done:
             sp = ctl.step(m)
@@ -165,27 +229,31 @@ def run_scenario(
             if m.rig_state in (1, 2):
                 on_bottom_time += sim.dt
                 drilled += sim.hole_depth - depth_before
-            if (
-                truth["wob"] > truth["max_wob"] * 1.001 + 1.0
-                or truth["surface_torque"] > truth["torque_limit"] * 1.001 + 1.0
-            ):
+            if m.rig_state == 1:
+                rotating_time += sim.dt
+                if truth["sss"] > threshold:
+                    stick_slip_time += sim.dt
+            if _violates(sc, sim, truth):
                 violations += 1
             for st in m.surveys:
                 writer.survey(m.time, *st)
             while n_sim_events < len(sim.events):
-                t_e, kind, msg = sim.events[n_sim_events]
-                writer.event(t_e, kind, msg)
+                t_e, kind_e, msg = sim.events[n_sim_events]
+                writer.event(t_e, kind_e, msg)
                 n_sim_events += 1
                 n_events += 1
             ctl_events = getattr(ctl, "events", None)
             if ctl_events:
-                for t_e, kind, msg in ctl_events:
-                    writer.event(t_e, kind, msg)
+                for t_e, kind_e, msg in ctl_events:
+                    writer.event(t_e, kind_e, msg)
                     n_events += 1
                 ctl_events.clear()
             if k % log_every == 0:
-                writer.sample(m.time, _row(m, truth, sc.bit.diameter))
+                status = getattr(ctl, "status", status)
+                writer.sample(m.time, _row(m, truth, sc.bit.diameter, status))
             k += 1
+            if results is not None and k % 600 == 0:
+                writer.optimiser(results())  # committed with the log: kept if the run dies
             if progress is not None and k % 60 == 0:
                 progress(sim, m)
             if realtime:
@@ -198,9 +266,11 @@ def run_scenario(
     finally:
         wall = time.perf_counter() - wall0
         misses = sim.miss_distances()
+        manager = getattr(ctl, "manager", None)
         summary = {
             "run_id": writer.run_id,
             "scenario": sc.name,
+            "driller": extra["driller"],
             "td_reached": bool(sim.hole_depth >= sim.total_depth - 1e-6),
             "final_md_m": round(float(sim.hole_depth), 3),
             "planned_td_m": round(float(sim.total_depth), 3),
@@ -213,12 +283,39 @@ def run_scenario(
             "targets": [{"name": n, "miss_distance_m": round(d, 3)} for n, d in misses],
             "tortuosity_deg_per_30m": round(sim.tortuosity(), 4),
             "limit_violations": int(violations),
+            "stick_slip_time_fraction": round(stick_slip_time / rotating_time, 4)
+            if rotating_time > 0
+            else 0.0,
+            "mitigation_events": int(manager.count) if manager is not None else 0,
             "events": int(n_events),
             "surveys": len(sim.survey_log),
         }
+        if results is not None:
+            summary["optimiser"] = {
+                name: {"wob_N": round(v["wob"], 1), "rpm": round(v["rpm"], 2)}
+                for name, v in results().items()
+            }
+            writer.optimiser(results())
         writer.finish(state, summary)
         store.close()
     return RunResult(writer.run_id, summary, Path(store_dir))
+
+
+def _violates(sc, sim, truth) -> bool:
+    """A hard limit exceeded in truth: WOB over the helical-buckling WOB or the roadmap's
+    ``wob_max``; surface torque over the top drive's rating or the roadmap's ``torque_max``
+    (0.1 % and 1 N or 1 N.m over, to stay clear of round-off)."""
+    road = sc.roadmap_at(sim.hole_depth)
+    wob_limit = truth["max_wob"]
+    if road.wob_max is not None:
+        wob_limit = min(wob_limit, road.wob_max)
+    torque_limit = truth["torque_limit"]
+    if road.torque_max is not None:
+        torque_limit = min(torque_limit, road.torque_max)
+    return (
+        truth["wob"] > wob_limit * 1.001 + 1.0
+        or truth["surface_torque"] > torque_limit * 1.001 + 1.0
+    )
 
 
 def _dump_yaml(sc) -> str:

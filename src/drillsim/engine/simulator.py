@@ -29,10 +29,10 @@ from drillsim.bit.rock import confined_compressive_strength
 from drillsim.bit.steerability import torsional_windup
 from drillsim.directional.response import advance_direction
 from drillsim.directional.tendency import bent_motor_build_rate, push_the_bit_dls
-from drillsim.drillstring import G
+from drillsim.drillstring import G, axial_stiffness
 from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
-from drillsim.dynamics.laws import ConstantSpeed
-from drillsim.dynamics.string_model import MUD_DAMPING
+from drillsim.dynamics.laws import ConstantSpeed, SoftTorque
+from drillsim.dynamics.string_model import MUD_DAMPING, TorsionalModel
 from drillsim.engine.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.engine.sensors import Sensor
 from drillsim.hydraulics import BinghamPlastic, CirculatingSystem, total_flow_area
@@ -72,6 +72,7 @@ _CONN_CODE = {"pick_up": 4, "pumps_off": 5, "slips": 6, "pumps_on": 7, "survey":
 _PICK_UP = 3.0  # the bit is lifted this far off bottom for a connection [m]
 _RSS_DROP = 2.4e6  # pressure drop across the RSS [Pa] (350 psi)
 _DROP = 0.1  # the BHA's drop tendency alpha [deg/30 m] (seed 8: DR = alpha sin(inc))
+_TD_SPRING = 5e5  # torsional stiffness of a top drive's gearbox and quill [N.m/rad]
 _BUCKET = 5.0  # the string geometry and hydraulics are rebuilt every this much new hole [m]
 
 
@@ -97,6 +98,14 @@ class Setpoints:
         at the toolface, 0 to rotate.
     on_bottom : bool
         Drill (True) or hold the bit off bottom (False).
+    block_speed : float or None
+        Lowering speed of the block [m/s], >= 0, for a controller that drives the drawworks
+        itself (an autodriller): the WOB then follows from the string's axial compliance,
+        ``dWOB/dt = K_ax (v_block - ROP)``, and ``wob`` is ignored. ``None`` (default): the
+        rig's own WOB control delivers ``wob`` with the string's drill-off lag.
+    soft_torque : bool
+        Switch the top drive's soft-torque stick-slip mitigation on
+        (:class:`drillsim.dynamics.SoftTorque`, impedance-matched to the drill pipe).
     """
 
     wob: float = 0.0
@@ -106,6 +115,8 @@ class Setpoints:
     toolface: float = 0.0
     steering_ratio: float = 0.0
     on_bottom: bool = True
+    block_speed: float | None = None
+    soft_torque: bool = False
 
 
 @dataclass
@@ -320,6 +331,25 @@ class Simulator:
         self.tvd_bit = float(sv.tvd[-1])
         self.formation = self._formation_at(self.tvd_bit)
         self.torsion = lumped_model(self.string, depth, 12)
+        self.axial_stiffness = axial_stiffness(self.string, depth)
+
+    def _soft_torque_chain(self):
+        """The torsional chain behind a compliant top drive, and its soft-torque impedance."""
+        key = self._bucket
+        if getattr(self, "_soft_key", None) != key:
+            m = self.torsion
+            inertia = m.inertia.copy()
+            inertia[0] += 1.0  # the quill and saver sub between the drive's spring and the pipe
+            stiffness = m.stiffness.copy()
+            stiffness[0] = _TD_SPRING
+            pipe = self.string.components[-1]
+            z = pipe.polar_moment * math.sqrt(pipe.material.shear_modulus * pipe.material.density)
+            self._soft = (
+                TorsionalModel(inertia, stiffness, m.damping, m.structural_damping, m.depth),
+                z,
+            )
+            self._soft_key = key
+        return self._soft
 
     def motor_dp_fn(self, q):
         """Motor pressure drop [Pa]: no-load loss (8 % of rated) plus the load's."""
@@ -332,28 +362,53 @@ class Simulator:
                 current = f
         return current
 
-    def _severity(self, wob, rpm):
-        """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid)."""
+    def _severity(self, wob, rpm, soft=False):
+        """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid).
+
+        ``soft``: the top drive runs soft torque (a compliant drive under
+        :class:`~drillsim.dynamics.SoftTorque`) instead of holding its speed.
+        """
         if rpm <= 0 or wob <= 0:
             return 0.0
         # grid: every 30 m of hole (6 buckets), per formation, 10 kN of WOB, 10 rev/min
-        key = (self._bucket // 6, self.formation.name, round(wob / 10e3), round(rpm / 10.0))
+        key = (
+            self._bucket // 6,
+            self.formation.name,
+            round(wob / 10e3),
+            round(rpm / 10.0),
+            bool(soft),
+        )
         if key not in self._sss_cache:
             # the bit's kinetic friction is the DSATS mu (formation x bit aggressiveness); at
-            # rest it is 1.6 times that -- the static/kinetic ratio of the velocity-weakening
-            # law that puts stick-slip at low RPM and high WOB (docs/dynamics.md); the
-            # Stribeck speed is 30 rev/min; 30 s per point, the SSS map's duration
+            # rest it is the formation's static_friction_ratio times that (1.6 by default) --
+            # the velocity weakening that puts stick-slip at low RPM and high WOB
+            # (docs/dynamics.md); the Stribeck speed is 30 rev/min; 30 s per point, the SSS
+            # map's duration
+            mu = self.formation.aggressiveness * self.scenario.bit.aggressiveness
             law = BitRockFriction(
                 max(key[2], 0.5) * 10e3,
                 self.scenario.bit.diameter,
-                self.formation.aggressiveness * self.scenario.bit.aggressiveness * 1.6,
+                mu * self.formation.static_friction_ratio,
                 self.formation.aggressiveness * self.scenario.bit.aggressiveness,
                 30.0,
             )
-            r = self.torsion.simulate(
-                ConstantSpeed(max(key[3], 1) * 10.0), law, 30.0, sample_dt=0.05
-            )
-            self._sss_cache[key] = stick_slip_severity(r.bit_rpm, max(key[3], 1) * 10.0)
+            w_set = max(key[3], 1) * 10.0
+            if soft:
+                chain, z = self._soft_torque_chain()
+                td = self.top_drive
+                # the drive's own speed loop: 5e4 N.m per rad/s and per rad (a stiff PI, the
+                # one under which docs/dynamics.md shows stick-slip without soft torque)
+                surface = SoftTorque(w_set, 5e4, 5e4, td.inertia, td.torque_limit(w_set), z)
+                r = chain.simulate(surface, law, 30.0, sample_dt=0.05)
+            else:
+                r = self.torsion.simulate(ConstantSpeed(w_set), law, 30.0, sample_dt=0.05)
+            sev = stick_slip_severity(r.bit_rpm, w_set)
+            settled = r.bit_rpm[r.bit_rpm.size // 2 :]
+            if float(np.mean(settled)) < 0.5 * w_set:
+                # the bit hardly turns (stuck, or the drive drooped to a stop): that is no
+                # smooth drilling, whatever the oscillation's amplitude says
+                sev = max(sev, 1.0)
+            self._sss_cache[key] = sev
         return self._sss_cache[key]
 
     # -- the step ----------------------------------------------------------------------------
@@ -382,9 +437,10 @@ class Simulator:
             rpm, c = limits.rpm_max, True
         if c:
             clipped.append("rpm")
+        block_mode = sp.block_speed is not None and self.connection is None and sp.on_bottom
         wob_cap = self.max_wob if limits.wob_max is None else min(self.max_wob, limits.wob_max)
         wob_req = max(sp.wob, 0.0) if (sp.on_bottom and self.connection is None) else 0.0
-        if wob_req > wob_cap:
+        if wob_req > wob_cap and not block_mode:
             wob_req = wob_cap
             clipped.append("wob")
         req = min(max(sp.flow_rate, 0.0), 0.2)
@@ -406,10 +462,22 @@ class Simulator:
         self.rpm = rpm
         self.flow = flow
         # string_mechanics: first-order WOB transfer (the drill-off response of the string)
-        on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and wob_req > 0
-        tau = 20.0  # [s] time constant of the drill-off (WOB transfer) response of the string
-        target_wob = wob_req if on_bottom else 0.0
-        self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / tau))
+        if block_mode:
+            # the autodriller drives the block: the string is a spring between block and bit,
+            # dWOB/dt = K_ax (v_block - ROP) (ROP of the previous step; K_ax dt dROP/dWOB is
+            # below 0.2 for these strings, well inside explicit Euler's stability)
+            v_block = max(sp.block_speed, 0.0)
+            if self.bit_depth >= self.hole_depth - 1e-6:
+                self.wob = max(self.wob + self.axial_stiffness * (v_block - self.rop) * dt, 0.0)
+            else:  # still going down to tag bottom
+                self.wob = 0.0
+                self.bit_depth = min(self.bit_depth + max(v_block, 0.01) * dt, self.hole_depth)
+            on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and self.wob > 0
+        else:
+            on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and wob_req > 0
+            tau = 20.0  # [s] time constant of the drill-off (WOB transfer) response of the string
+            target_wob = wob_req if on_bottom else 0.0
+            self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / tau))
         sliding = self.is_motor and sp.steering_ratio >= 0.5
         # bit_rock
         f = self.formation
@@ -448,11 +516,18 @@ class Simulator:
             )
         else:
             rop, self.tob = 0.0, 0.0
-        rop_cap = min(sp.rop_max, limits.rop_max or math.inf, self.drawworks.max_block_speed)
+        if block_mode:
+            # the bit drills what the rock gives at its WOB; the autodriller's ROP limiter
+            # holds the average through the block, the rig does not clip the bit
+            rop_cap = self.drawworks.max_block_speed
+        else:
+            rop_cap = min(sp.rop_max, limits.rop_max or math.inf, self.drawworks.max_block_speed)
         if rop > rop_cap:
             rop = rop_cap
             clipped.append("rop")
-        self.sss = self._severity(self.wob, rpm) if (on_bottom and not sliding) else 0.0
+        self.sss = (
+            self._severity(self.wob, rpm, sp.soft_torque) if (on_bottom and not sliding) else 0.0
+        )
         # [Hz] first torsional mode of the string: 0.21 Hz for the default well's 3.3 km
         # (natural_frequencies of its lumped model); the stick-slip cycle runs near it
         omega1 = 0.2

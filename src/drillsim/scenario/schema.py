@@ -65,6 +65,8 @@ Dls = _quantity("dls", "dogleg severity")
 Time = _quantity("time", "time")
 Inertia = _quantity("mass_moment_of_inertia", "moment of inertia")
 Power = _quantity("power", "power")
+ForceRate = _quantity("force_rate", "rate of change of force")
+RotaryAcceleration = _quantity("rotary_acceleration", "rate of change of rotary speed")
 
 
 class _Model(BaseModel):
@@ -122,6 +124,13 @@ class FormationSpec(_Model):
     aggressiveness: float = Field(1.0, gt=0.0, le=5.0)
     abrasiveness: float = Field(1.0, ge=0.0, le=10.0)
     walk_rate: Dls = Field(0.0, ge=-5.0, le=5.0)
+    static_friction_ratio: float = Field(
+        1.6,
+        ge=1.0,
+        le=4.0,
+        description="bit-rock friction at rest over the kinetic one [-]: the velocity "
+        "weakening that drives stick-slip (docs/dynamics.md)",
+    )
 
     @model_validator(mode="after")
     def _window(self):
@@ -277,19 +286,81 @@ class SensorsSpec(_Model):
 
 
 class RoadmapStep(_Model):
+    """The driller's parameters and limits from ``from_md`` down (seed 7.3).
+
+    ``wob`` and ``rpm`` are the nominal pair: the fixed-parameter driller drills at them and
+    the optimiser starts from them. ``wob_min``/``wob_max`` and ``rpm_min``/``rpm_max`` bound
+    the optimiser's search (default: half and 1.5 times the nominal WOB; half the nominal RPM
+    and the top drive's rating). ``rop_max``, ``torque_max`` and ``dp_max`` are the
+    autodriller's limiter setpoints (ROP, surface torque, motor differential pressure).
+    """
+
     from_md: Length = Field(ge=0.0)
     wob: Force = Field(gt=0.0)
     rpm: RotarySpeed = Field(ge=0.0, le=400.0)
     flow_rate: FlowRate = Field(gt=0.0)
-    wob_max: Force | None = None
-    rpm_max: RotarySpeed | None = None
-    rop_max: Rop | None = None
-    torque_max: Torque | None = None
+    wob_min: Force | None = Field(None, ge=0.0)
+    wob_max: Force | None = Field(None, gt=0.0)
+    rpm_min: RotarySpeed | None = Field(None, ge=0.0, le=400.0)
+    rpm_max: RotarySpeed | None = Field(None, gt=0.0, le=400.0)
+    rop_max: Rop | None = Field(None, gt=0.0)
+    torque_max: Torque | None = Field(None, gt=0.0)
+    dp_max: Pressure | None = Field(None, gt=0.0)
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        for name in ("wob", "rpm"):
+            lo, hi = getattr(self, f"{name}_min"), getattr(self, f"{name}_max")
+            nominal = getattr(self, name)
+            if lo is not None and hi is not None and lo >= hi:
+                raise ValueError(f"{name}_min ({lo:g}) must be below {name}_max ({hi:g})")
+            if hi is not None and nominal > hi * (1 + 1e-9):
+                raise ValueError(f"{name} ({nominal:g}) is above {name}_max ({hi:g})")
+            if lo is not None and nominal < lo * (1 - 1e-9):
+                raise ValueError(f"{name} ({nominal:g}) is below {name}_min ({lo:g})")
+        return self
+
+
+class AutomationSpec(_Model):
+    """Autodriller, optimiser and mitigation settings (seed 7; docs/automation.md)."""
+
+    objective: Literal["rop", "rop_mse"] = Field(
+        "rop", description="maximise ROP, or ROP less mse_weight x MSE (both relative)"
+    )
+    mse_weight: float = Field(0.5, ge=0.0, le=10.0)
+    wob_amplitude: Force = Field(8e3, gt=0.0, description="ESC perturbation of WOB [N]")
+    rpm_amplitude: RotarySpeed = Field(8.0, gt=0.0, le=50.0)
+    wob_period: Time = Field(300.0, ge=20.0, le=7200.0, description="ESC WOB perturbation")
+    rpm_period: Time = Field(200.0, ge=20.0, le=7200.0, description="ESC RPM perturbation")
+    gain: float = Field(
+        6e-4, gt=0.0, le=0.1, description="ESC integrator gain [box fraction per s per unit]"
+    )
+    settle_time: Time = Field(
+        120.0, ge=0.0, le=3600.0, description="drilling time before the ESC resumes"
+    )
+    wob_rate: ForceRate = Field(
+        2e3, gt=0.0, description="largest WOB setpoint change [N/s] (table 7.1)"
+    )
+    rpm_rate: RotaryAcceleration = Field(
+        2.0, gt=0.0, description="largest RPM setpoint change [rev/min per s] (table 7.1)"
+    )
+    sss_threshold: float = Field(0.5, gt=0.0, le=2.0, description="stick-slip alarm [-]")
+    dwell: Time = Field(
+        180.0, ge=0.0, le=3600.0, description="indicator clear this long before resuming"
+    )
+    buckling_margin: float = Field(
+        0.9, gt=0.0, le=1.0, description="WOB over helical buckling limit that alarms [-]"
+    )
+    stall_margin: float = Field(
+        0.85, gt=0.0, le=1.0, description="motor dP over stall dP that alarms [-]"
+    )
 
 
 class ControllerSpec(_Model):
-    driller: Literal["roadmap"] = "roadmap"
+    driller: Literal["roadmap", "auto"] = "auto"
     steer_gain: float = Field(1.0, gt=0.0, le=10.0)
+    mitigation: bool = True
+    automation: AutomationSpec = AutomationSpec()
 
 
 class SimulationSpec(_Model):

@@ -46,6 +46,10 @@ CREATE TABLE IF NOT EXISTS events (
 CREATE TABLE IF NOT EXISTS surveys (
     run_id INTEGER NOT NULL, t REAL NOT NULL, md REAL, inc REAL, azi REAL, accepted INTEGER
 );
+CREATE TABLE IF NOT EXISTS optimiser (
+    run_id INTEGER NOT NULL, formation TEXT NOT NULL, wob REAL NOT NULL, rpm REAL NOT NULL,
+    objective REAL, PRIMARY KEY (run_id, formation)
+);
 """
 
 
@@ -196,6 +200,24 @@ class RunStore:
             )
         )
 
+    def optimiser_results(self, run_id: int) -> dict:
+        """Best setpoints the optimiser found per formation in a run.
+
+        Returns ``{formation: {"wob": N, "rpm": rev/min, "objective": J}}``; raises
+        ValueError for an unknown run, and for a run that recorded none (it was not drilled
+        by the optimiser).
+        """
+        self.run(run_id)  # unknown id -> ValueError
+        rows = self.db.execute(
+            "SELECT formation, wob, rpm, objective FROM optimiser WHERE run_id = ?", (run_id,)
+        ).fetchall()
+        if not rows:
+            raise ValueError(
+                f"run {run_id} recorded no optimiser results (drilled with --driller roadmap, "
+                "or stopped before the optimiser settled)"
+            )
+        return {f: {"wob": w, "rpm": r, "objective": j} for f, w, r, j in rows}
+
     def integrity_ok(self) -> bool:
         return self.db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
 
@@ -226,6 +248,17 @@ class RunWriter:
         self.store.db.execute(
             "INSERT INTO surveys VALUES (?, ?, ?, ?, ?, ?)",
             (self.run_id, float(t), md, inc, azi, int(accepted)),
+        )
+
+    def optimiser(self, results: dict) -> None:
+        """Record the optimiser's best setpoints per formation (see
+        :meth:`RunStore.optimiser_results`)."""
+        self.store.db.executemany(
+            "INSERT OR REPLACE INTO optimiser VALUES (?, ?, ?, ?, ?)",
+            [
+                (self.run_id, name, float(v["wob"]), float(v["rpm"]), v.get("objective"))
+                for name, v in results.items()
+            ],
         )
 
     def commit(self, t: float | None = None) -> None:

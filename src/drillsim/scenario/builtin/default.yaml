@@ -39,10 +39,10 @@ bit:
 mud:
   density: 1.25 sg
   fann: {600: 55, 300: 35, 200: 28, 100: 20, 6: 8, 3: 7}
-roadmap:   # the driller's parameters by depth
-  - {from_md: 0 m, wob: 12 t, rpm: 140, flow_rate: 2200 L/min, rop_max: 60 m/h}
-  - {from_md: 1900 m, wob: 15 t, rpm: 150, flow_rate: 2200 L/min, rop_max: 60 m/h}
-  - {from_md: 2700 m, wob: 17 t, rpm: 160, flow_rate: 2100 L/min, rop_max: 50 m/h}
+roadmap:   # the driller's parameters by depth: the nominal pair, and the limits (seed 7.3)
+  - {from_md: 0 m, wob: 12 t, rpm: 140, flow_rate: 2200 L/min, wob_min: 6 t, wob_max: 20 t, rpm_min: 80, rpm_max: 200, rop_max: 80 m/h}
+  - {from_md: 1900 m, wob: 15 t, rpm: 150, flow_rate: 2200 L/min, wob_min: 8 t, wob_max: 22 t, rpm_min: 80, rpm_max: 200, rop_max: 80 m/h}
+  - {from_md: 2700 m, wob: 17 t, rpm: 160, flow_rate: 2100 L/min, wob_min: 8 t, wob_max: 24 t, rpm_min: 80, rpm_max: 190, rop_max: 70 m/h}
 sensors:
   mwd_bit_to_sensor: 12 m
   survey_interval: 28.5 m

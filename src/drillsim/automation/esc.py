@@ -1,0 +1,189 @@
+"""Extremum-seeking control (seed 7.1-7.2, figures 7.4-7.6): the optimiser's outer loop.
+
+Each input ``u_i`` (WOB, RPM) is the estimate ``u_hat_i`` plus a sinusoidal perturbation
+``a_i sin(w_i t)``, at a frequency of its own. The objective ``J`` the plant returns is
+high-passed (its mean removed), multiplied by each perturbation (demodulation), low-passed
+(the mean of the product is the local slope times ``a_i / 2``), and integrated into the
+estimate (Ariyur & Krstic 2003; Brunton & Kutz 2019, 10.3)::
+
+    eta'      = w_h (J - eta)                     high-pass: J_hp = J - eta
+    xi_i      = J_hp sin(w_i t - phi_i)           demodulation
+    xi_bar_i' = w_l (xi_i - xi_bar_i)             low-pass
+    g_i       = 2 xi_bar_i / a_i                  the slope dJ/du_i
+    u_hat_i'  = k s_i^2 g_i / J_ref               gradient ascent
+
+in discrete time at the control period. ``s_i`` is the span of the search box in input i, so
+``k`` is the fraction of the box crossed per second at unit relative slope, the same for both
+inputs whatever their units; ``J_ref`` is a slow mean of ``|J|`` that makes ``k`` independent of
+the objective's scale. ``phi_i`` compensates the plant's lag at ``w_i`` (``atan(w_i tau_i)`` for
+a first-order lag ``tau_i``). The low-pass cut-off sits below the difference of the two
+perturbation frequencies, so the cross-products average out.
+
+The estimate is kept inside the search window by projection, after every step: first into
+the box ``[lo + a, hi - a]`` (so the perturbed inputs never leave ``[lo, hi]``), then through
+an optional ``project(u)`` for constraints that are not a box (the stick-slip safe window).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drillsim._validate import as_array, as_scalar
+
+__all__ = ["ExtremumSeeker"]
+
+
+class ExtremumSeeker:
+    """Perturbation-based extremum seeking over a box, for a maximum.
+
+    Parameters
+    ----------
+    amplitudes : array_like
+        Perturbation amplitude of each input, in its unit (e.g. [N, rev/min]), > 0.
+    periods : array_like
+        Perturbation period of each input [s], > 0 and different from each other.
+    gain : float
+        ``k`` [1/s], > 0: box fraction per second at unit relative slope.
+    plant_lags : array_like, optional
+        First-order lag of the plant's response to each input [s] (default 0).
+    lpf_period : float, optional
+        Period of the low-pass cut-off [s]; default: twice the beat period of the two fastest
+        perturbations (one and a half times the slowest period for one input).
+    hpf_period : float, optional
+        Period of the high-pass cut-off [s]; default twice the slowest perturbation period.
+
+    Examples
+    --------
+    A concave map with its top at (3, -1) inside the box [0, 5] x [-4, 4]:
+
+    >>> esc = ExtremumSeeker([0.2, 0.2], [40.0, 27.0], gain=2e-3)
+    >>> esc.reset([1.0, 1.0])
+    >>> for _ in range(20000):
+    ...     u = esc.current
+    ...     j = 10.0 - (u[0] - 3.0) ** 2 - (u[1] + 1.0) ** 2
+    ...     _ = esc.step(j, 1.0, [0.0, -4.0], [5.0, 4.0])
+    >>> bool(np.allclose(esc.estimate, [3.0, -1.0], atol=0.1))
+    True
+    """
+
+    def __init__(
+        self, amplitudes, periods, gain, *, plant_lags=None, lpf_period=None, hpf_period=None
+    ):
+        self.amplitude = as_array("amplitudes", amplitudes, lo=0.0, lo_open=True, ndim=1)
+        p = as_array("periods", periods, lo=0.0, lo_open=True, unit="s", ndim=1)
+        if p.size != self.amplitude.size:
+            raise ValueError(
+                f"periods has {p.size} values, amplitudes {self.amplitude.size}: one per input"
+            )
+        if np.unique(p).size != p.size:
+            raise ValueError(f"periods must differ from each other, got {p.tolist()}")
+        self.omega = 2.0 * math.pi / p
+        self.gain = as_scalar("gain", gain, lo=0.0, lo_open=True, unit="1/s")
+        lags = (
+            np.zeros_like(p)
+            if plant_lags is None
+            else as_array("plant_lags", plant_lags, lo=0.0, unit="s", ndim=1)
+        )
+        self.phase = np.arctan(self.omega * lags)
+        if lpf_period is None:
+            if p.size > 1:
+                w = np.sort(self.omega)[::-1]
+                beat = 2.0 * math.pi / abs(w[0] - w[1])
+                lpf_period = 2.0 * beat
+            else:
+                lpf_period = 1.5 * float(p.max())
+        self.omega_l = (
+            2.0 * math.pi / as_scalar("lpf_period", lpf_period, lo=0.0, lo_open=True, unit="s")
+        )
+        if hpf_period is None:
+            hpf_period = 2.0 * float(p.max())
+        self.omega_h = (
+            2.0 * math.pi / as_scalar("hpf_period", hpf_period, lo=0.0, lo_open=True, unit="s")
+        )
+        self.estimate = np.zeros_like(p)
+        self.reset(np.zeros_like(p))
+
+    @property
+    def n_inputs(self) -> int:
+        return int(self.amplitude.size)
+
+    def reset(self, estimate, *, keep_phase: bool = False) -> None:
+        """Start (again) from ``estimate``, the filters empty."""
+        u = np.array(estimate, dtype=float).reshape(-1)
+        if u.size != self.n_inputs:
+            raise ValueError(f"estimate needs {self.n_inputs} values, got {u.size}")
+        self.estimate = u
+        if not keep_phase:
+            self.t = 0.0
+        self._eta = None
+        self._jref = None
+        self.xi = np.zeros(self.n_inputs)
+        self.gradient = np.zeros(self.n_inputs)
+        self.objective = math.nan
+
+    @property
+    def perturbation(self) -> np.ndarray:
+        """``a_i sin(w_i t)`` now."""
+        return self.amplitude * np.sin(self.omega * self.t)
+
+    @property
+    def current(self) -> np.ndarray:
+        """The inputs to apply now: estimate plus perturbation."""
+        return self.estimate + self.perturbation
+
+    def resync(self, objective: float) -> None:
+        """After a pause: restart the high-pass filter at ``objective`` (no spurious step)."""
+        self._eta = float(objective)
+
+    def step(self, objective, dt, lo, hi, project=None) -> np.ndarray:
+        """Take the objective measured with :attr:`current` applied; return the next inputs.
+
+        Parameters
+        ----------
+        objective : float
+            ``J`` (to maximise), finite.
+        dt : float
+            [s], > 0.
+        lo, hi : array_like
+            The search box now, per input (it may move from step to step).
+        project : callable, optional
+            ``project(u) -> u`` onto a non-box feasible set inside the box.
+        """
+        j = float(objective)
+        if not math.isfinite(j):
+            raise ValueError(f"objective must be finite, got {objective!r}")
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
+        if self._eta is None:
+            self._eta = j
+        if self._jref is None:
+            self._jref = max(abs(j), 1e-12)
+        self._eta += min(self.omega_h * dt, 1.0) * (j - self._eta)
+        self._jref += min(dt / 600.0, 1.0) * (max(abs(j), 1e-12) - self._jref)
+        j_hp = j - self._eta
+        demod = j_hp * np.sin(self.omega * self.t - self.phase)
+        self.xi += min(self.omega_l * dt, 1.0) * (demod - self.xi)
+        self.gradient = 2.0 * self.xi / self.amplitude
+        span = np.maximum(hi - lo, 1e-12)
+        self.estimate = self.estimate + self.gain * span**2 * self.gradient / self._jref * dt
+        self.estimate = self._project(self.estimate, lo, hi, project)
+        self.objective = j
+        self.t += dt
+        u = self.current
+        return np.minimum(np.maximum(u, lo), hi)
+
+    def _project(self, u, lo, hi, project):
+        inner_lo = np.minimum(lo + self.amplitude, 0.5 * (lo + hi))
+        inner_hi = np.maximum(hi - self.amplitude, 0.5 * (lo + hi))
+        u = np.minimum(np.maximum(u, inner_lo), inner_hi)
+        if project is not None:
+            u = np.asarray(project(u), dtype=float)
+        return u
+
+    def constrain(self, lo, hi, project=None) -> None:
+        """Project the estimate into a new window without stepping (the window moved)."""
+        self.estimate = self._project(
+            self.estimate, np.asarray(lo, float), np.asarray(hi, float), project
+        )

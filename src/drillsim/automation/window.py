@@ -1,0 +1,183 @@
+"""The optimiser's search window (seed 7.3, figure 7.8, table 7.1).
+
+The WOB-RPM space the optimiser may search at the current depth is the driller's roadmap box,
+cut down by
+
+- the buckling WOB limit of the string in the surveyed hole (helical buckling, by
+  :meth:`drillsim.mechanics.StringModel.max_wob`), times a margin;
+- the autodriller's other limiters: while ROP, torque or differential pressure holds the block,
+  more WOB setpoint cannot be delivered, and the upper WOB bound comes down to the WOB that
+  is (figure 7.8);
+- the stick-slip safe window: for each WOB, the lowest RPM at which the severity stays below
+  its threshold. It is predicted with the torsional model of the string
+  (:mod:`drillsim.dynamics`) and the bit's friction estimated from the torque the rig reads,
+  and tightened by what the mitigation system has seen -- a point where stick-slip was found
+  excludes every point with at least its WOB and at most its RPM.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drillsim.dynamics import BitRockFriction, lumped_model, stick_slip_severity
+from drillsim.dynamics.laws import ConstantSpeed
+
+__all__ = ["OperatingWindow", "predicted_rpm_floor"]
+
+#: The velocity weakening the controller assumes for the rock it has not seen stick-slip in:
+#: static over kinetic bit friction 1.6 and a Stribeck speed of 30 rev/min (docs/dynamics.md).
+NOMINAL_STATIC_RATIO = 1.6
+NOMINAL_STRIBECK_RPM = 30.0
+
+
+def predicted_rpm_floor(
+    string,
+    bit_depth: float,
+    bit_diameter: float,
+    mu: float,
+    wob,
+    rpm,
+    threshold: float = 0.5,
+    static_ratio: float = NOMINAL_STATIC_RATIO,
+) -> np.ndarray:
+    """The lowest safe RPM for each WOB, from the torsional model [rev/min].
+
+    Severity is simulated for 30 s on the 12-element lumped string at every grid point; for
+    each WOB the floor is the lowest grid RPM from which every higher grid RPM is safe
+    (``inf`` when none is).
+
+    Parameters
+    ----------
+    string : DrillString
+    bit_depth, bit_diameter : float
+        [m].
+    mu : float
+        Kinetic bit-rock friction coefficient [-] (``3 TOB / (D WOB)``).
+    wob : array_like
+        WOB grid [N], increasing.
+    rpm : array_like
+        RPM grid [rev/min], increasing.
+    threshold : float
+        Safe-window severity [-].
+    static_ratio : float
+        Static over kinetic friction [-].
+    """
+    model = lumped_model(string, bit_depth, 12)
+    wob = np.asarray(wob, dtype=float)
+    rpm = np.asarray(rpm, dtype=float)
+    sss = np.empty((wob.size, rpm.size))
+    for i, w in enumerate(wob):
+        law = BitRockFriction(w, bit_diameter, mu * static_ratio, mu, NOMINAL_STRIBECK_RPM)
+        for j, r in enumerate(rpm):
+            res = model.simulate(ConstantSpeed(r), law, 30.0, sample_dt=0.05)
+            sss[i, j] = stick_slip_severity(res.bit_rpm, r)
+    floor = np.full(wob.size, np.inf)
+    for i in range(wob.size):
+        safe = sss[i] < threshold
+        # the lowest RPM from which all higher grid speeds are safe
+        for j in range(rpm.size - 1, -1, -1):
+            if not safe[j]:
+                break
+            floor[i] = rpm[j]
+    return floor
+
+
+class OperatingWindow:
+    """WOB x RPM search window at the current depth.
+
+    Attributes
+    ----------
+    wob_lo, wob_hi : float
+        [N].
+    rpm_lo, rpm_hi : float
+        [rev/min].
+    """
+
+    def __init__(self):
+        self.wob_lo, self.wob_hi = 0.0, math.inf
+        self.rpm_lo, self.rpm_hi = 0.0, math.inf
+        self._floor_wob = np.array([])
+        self._floor_rpm = np.array([])
+        self.learned: list[tuple[float, float]] = []
+        self.margin = 10.0  # [rev/min] above a learned stick-slip point
+
+    # -- the parts ---------------------------------------------------------------------------
+    def set_box(self, wob_lo, wob_hi, rpm_lo, rpm_hi) -> None:
+        """The box from roadmap, buckling and the autodriller's limiters."""
+        self.wob_lo, self.wob_hi = float(wob_lo), max(float(wob_hi), float(wob_lo) + 1.0)
+        self.rpm_lo, self.rpm_hi = float(rpm_lo), max(float(rpm_hi), float(rpm_lo) + 1.0)
+
+    def set_predicted_floor(self, wob, floor) -> None:
+        """The model's RPM floor on a WOB grid (see :func:`predicted_rpm_floor`)."""
+        self._floor_wob = np.asarray(wob, dtype=float)
+        self._floor_rpm = np.asarray(floor, dtype=float)
+
+    def learn(self, wob: float, rpm: float) -> None:
+        """Stick-slip was found at (``wob`` [N], ``rpm`` [rev/min]): exclude its quadrant."""
+        self.learned.append((float(wob), float(rpm)))
+
+    def forget(self) -> None:
+        """A new formation: the learned points and the prediction no longer hold."""
+        self.learned.clear()
+        self._floor_wob = np.array([])
+        self._floor_rpm = np.array([])
+
+    # -- the window --------------------------------------------------------------------------
+    def rpm_floor(self, wob: float) -> float:
+        """The lowest RPM allowed at ``wob`` [rev/min] by the stick-slip window."""
+        floor = self.rpm_lo
+        if self._floor_wob.size:
+            w = self._floor_wob
+            k = int(np.searchsorted(w, wob))
+            if k <= 0:
+                f = self._floor_rpm[0]
+            elif k >= w.size:
+                f = self._floor_rpm[-1]
+            else:
+                f0, f1 = self._floor_rpm[k - 1], self._floor_rpm[k]
+                if math.isinf(f0) or math.isinf(f1):
+                    f = max(f0, f1)
+                else:
+                    f = f0 + (f1 - f0) * (wob - w[k - 1]) / (w[k] - w[k - 1])
+            floor = max(floor, f)
+        for w_ss, r_ss in self.learned:
+            if wob >= w_ss - 1.0:
+                floor = max(floor, r_ss + self.margin)
+        return floor
+
+    def feasible(self, wob: float, rpm: float) -> bool:
+        return (
+            self.wob_lo - 1e-6 <= wob <= self.wob_hi + 1e-6
+            and self.rpm_lo - 1e-9 <= rpm <= self.rpm_hi + 1e-9
+            and rpm >= self.rpm_floor(wob) - 1e-9
+        )
+
+    def project(self, u, amplitude=(0.0, 0.0)):
+        """The nearest allowed (WOB, RPM) to ``u``: RPM is raised to the floor where the top
+        drive allows it, else WOB is lowered until the floor comes within reach.
+
+        ``amplitude`` keeps a perturbation's room from the edges.
+        """
+        aw, ar = float(amplitude[0]), float(amplitude[1])
+        lo_w, hi_w = self.wob_lo + aw, max(self.wob_hi - aw, self.wob_lo + aw)
+        lo_r, hi_r = self.rpm_lo + ar, max(self.rpm_hi - ar, self.rpm_lo + ar)
+        w = min(max(float(u[0]), lo_w), hi_w)
+        r = min(max(float(u[1]), lo_r), hi_r)
+        need = self.rpm_floor(w + aw) + ar
+        if r >= need:
+            return np.array([w, r])
+        if need <= hi_r:
+            return np.array([w, need])
+        # lower WOB until the floor is reachable (bisection on the monotone floor)
+        a, b = lo_w, w
+        if self.rpm_floor(a + aw) + ar > hi_r:
+            return np.array([lo_w, hi_r])  # nothing is safe: the gentlest corner
+        for _ in range(40):
+            mid = 0.5 * (a + b)
+            if self.rpm_floor(mid + aw) + ar <= hi_r:
+                a = mid
+            else:
+                b = mid
+        return np.array([a, max(r, self.rpm_floor(a + aw) + ar)])
