@@ -522,6 +522,23 @@ def run(
         "auto",
         help="Driller's steering: auto (PI for an RSS, pursuit for a motor), pursuit, pi or areas.",
     ),
+    driller: str = typer.Option(
+        None,
+        "--driller",
+        help="auto: autodriller + optimiser + mitigation; roadmap: the roadmap's fixed "
+        "parameters. Default: the scenario's controller.driller (auto).",
+    ),
+    mitigation: bool = typer.Option(
+        None,
+        "--mitigation/--no-mitigation",
+        help="Run the dysfunction mitigation protocols (auto driller). Default: on.",
+    ),
+    warm_start: int = typer.Option(
+        None,
+        "--warm-start",
+        metavar="RUN",
+        help="Start the optimiser in each formation from the best setpoints run RUN found.",
+    ),
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
@@ -561,12 +578,31 @@ def run(
             raise typer.BadParameter(
                 f"{steering!r}; use auto, pursuit, pi or areas", param_hint="--steering"
             )
+        if driller is not None and driller not in ("auto", "roadmap"):
+            raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
+        if warm_start is not None:
+            from drillsim.store import RunStore
+
+            rs = RunStore(store)
+            try:
+                rs.optimiser_results(warm_start)
+            except ValueError as exc:
+                raise typer.BadParameter(str(exc), param_hint="--warm-start") from None
+            finally:
+                rs.close()
+            if (driller or sc.controller.driller) != "auto":
+                raise typer.BadParameter(
+                    "needs the auto driller (--driller auto)", param_hint="--warm-start"
+                )
         result = run_scenario(
             sc if scenario != sc.name else scenario,
             store,
             realtime=realtime,
             progress=progress,
             steering=steering,
+            driller=driller,
+            mitigation=mitigation,
+            warm_start=warm_start,
         )
     summ = result.summary
     if exports:
@@ -596,6 +632,8 @@ def run(
         "average_rop_m_per_h",
         "tortuosity_deg_per_30m",
         "limit_violations",
+        "stick_slip_time_fraction",
+        "mitigation_events",
         "events",
     ):
         t.add_row(k, str(summ[k]))

@@ -1,7 +1,11 @@
-"""Directional control on the built-in scenarios: every target hit, nominal and disturbed.
+"""Directional control on the built-in scenarios: every target hit, nominal and disturbed; and
+the automated driller against the roadmap's fixed parameters on the same well.
 
-Each case drills a full 3,300 m well (about a minute of wall time each).
+Each case drills a full 3,300 m well (about a minute of wall time each); a run shared by two
+tests is drilled once.
 """
+
+import functools
 
 import pytest
 import yaml
@@ -23,9 +27,21 @@ def disturbed(name):
     return load_scenario(data)
 
 
+@pytest.fixture(scope="module")
+def drilled(tmp_path_factory):
+    """``drilled(name, driller, steering)``: the run's summary, each run drilled once."""
+
+    @functools.cache
+    def run(name, driller, steering="auto"):
+        folder = tmp_path_factory.mktemp(f"{name}-{driller}-{steering}")
+        return run_scenario(name, folder, driller=driller, steering=steering).summary
+
+    return run
+
+
 @pytest.mark.parametrize("name", ["default", "bent-motor"])
-def test_every_target_within_3_m(tmp_path, name):
-    s = run_scenario(name, tmp_path).summary
+def test_every_target_within_3_m(drilled, name):
+    s = drilled(name, "auto")  # the default driller: autodriller + optimiser + mitigation
     assert s["td_reached"]
     # the issue's requirement with the default noise: closest approach to each centre <= 3 m
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
@@ -34,11 +50,24 @@ def test_every_target_within_3_m(tmp_path, name):
 
 @pytest.mark.parametrize("name", ["default", "bent-motor"])
 def test_doubled_walk_and_noise_still_within_10_m(tmp_path, name):
-    s = run_scenario(disturbed(name), tmp_path).summary
+    s = run_scenario(disturbed(name), tmp_path, driller="roadmap").summary
     assert s["td_reached"]
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 10.0, s["targets"]
 
 
-def test_pursuit_steering_hits_the_targets(tmp_path):
-    s = run_scenario("default", tmp_path, steering="pursuit").summary
+def test_pursuit_steering_hits_the_targets(drilled):
+    s = drilled("default", "roadmap", "pursuit")
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
+
+
+def test_automated_driller_beats_the_roadmap_pair_safely(drilled):
+    auto = drilled("default", "auto")
+    fixed = drilled("default", "roadmap", "pursuit")  # the roadmap's nominal pairs
+    # faster on bottom: the optimiser searches the roadmap's limits around the nominal pairs
+    assert auto["average_rop_m_per_h"] > 1.1 * fixed["average_rop_m_per_h"]
+    assert auto["limit_violations"] == 0
+    # the nominal pairs sit in the stick-slip region of the upper claystone (~20 % of the
+    # rotating time); the window and the mitigation keep the automated driller out of it
+    assert fixed["stick_slip_time_fraction"] > 0.1
+    assert auto["stick_slip_time_fraction"] < 0.25 * fixed["stick_slip_time_fraction"]
+    assert set(auto["optimiser"]) == {"Hordaland claystone", "Balder tuff", "Heimdal sandstone"}

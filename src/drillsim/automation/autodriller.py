@@ -79,8 +79,7 @@ class Autodriller:
     Notes
     -----
     Call :meth:`step` once per control period while drilling; between stands call
-    :meth:`suspend`, which keeps the last drilling block speed to resume from, as a rig's
-    autodriller resumes at the previous ROP after a connection.
+    :meth:`suspend`.
     """
 
     def __init__(
@@ -104,7 +103,6 @@ class Autodriller:
         """Forget the block speed and the loops' last errors."""
         self.drillability = None  # ROP per WOB [m/s/N]
         self.block_speed = 0.0
-        self._resume = None
         self._prev: dict[str, float] = {}
         self._lp: dict[str, float] = {}
         self.active = "none"
@@ -116,9 +114,8 @@ class Autodriller:
         return _CODE[self.active]
 
     def suspend(self) -> None:
-        """Off bottom: stop the block, remember the drilling speed to resume from."""
-        if self.block_speed > 0:
-            self._resume = self.block_speed
+        """Off bottom: stop the block; drilling starts again from rest, with the loops'
+        proportional kick (a speed remembered from before would overshoot at a new RPM)."""
         self.block_speed = 0.0
         self._prev.clear()
         self._lp.clear()
@@ -138,6 +135,7 @@ class Autodriller:
         torque_off_bottom: float = 0.0,
         dp: float | None = None,
         dp_setpoint: float | None = None,
+        dp_per_wob: float | None = None,
     ) -> float:
         """The block speed for the next period [m/s].
 
@@ -160,16 +158,21 @@ class Autodriller:
             The off-bottom rotating torque [N.m], for the torque-per-WOB sensitivity.
         dp, dp_setpoint : float, optional
             Motor differential pressure reading and its limiter setpoint [Pa].
+        dp_per_wob : float, optional
+            The motor's dP per newton of WOB [Pa/N] (motor spec and bit: ``dP_max / T_max x
+            mu D / 3``). Sliding, the surface WOB is mostly wall drag: give ``wob=None`` and
+            this, and the dP loop drills on its own, tuned on it (seed 7.2: "when sliding,
+            differential pressure instead of hook weight").
         """
-        if self._resume is not None and self.block_speed == 0.0:
-            # back on bottom: start from the last drilling speed (never above the ROP limit)
-            self.block_speed = self._resume
-            if rop_setpoint is not None:
-                self.block_speed = min(self.block_speed, rop_setpoint)
-            self._resume = None
         v = self.block_speed
         # readings low-passed over filter_time: the selector takes the lowest proposal, and
         # the lowest of noisy proposals would be biased low
+        sliding = wob is None
+        if sliding:
+            if dp is None or dp_setpoint is None or dp_per_wob is None:
+                raise ValueError("without a WOB reading give dp, dp_setpoint and dp_per_wob")
+            wob = dp / dp_per_wob  # the WOB the motor's load says the bit has
+            wob_setpoint = dp_setpoint / dp_per_wob
         wob = self._filter("wob", wob, dt)
         if torque is not None:
             torque = self._filter("torque", torque, dt)
@@ -189,8 +192,13 @@ class Autodriller:
         self._tau_p = min(max(tau_p, 5.0), 4.0 * self.response_time)
         kp_wob = wob_setpoint / (axial_stiffness * self.response_time)
         proposals = {}
-        # WOB limiter
-        proposals["wob"] = self._pi("wob", v, (wob_setpoint - wob) / wob_setpoint, kp_wob, dt)
+        # WOB limiter; over 5 % above its setpoint it stops the block (the bit drills off) --
+        # an overload brake for a WOB that arrives faster than the loop (a washout, a ledge)
+        if not sliding:
+            e = (wob_setpoint - wob) / wob_setpoint
+            proposals["wob"] = self._pi("wob", v, e, kp_wob, dt)
+            if wob > 1.05 * wob_setpoint:
+                proposals["wob"] = min(proposals["wob"], 0.0)
         # ROP limiter: the block follows the setpoint with a first-order lag
         if rop_setpoint is not None:
             proposals["rop"] = v + (rop_setpoint - v) * min(dt / self.rop_time, 1.0)
@@ -202,7 +210,10 @@ class Autodriller:
             e = (torque_setpoint - torque) / torque_setpoint
             proposals["torque"] = self._pi("torque", v, e, kp_wob / sens, dt)
         if dp_setpoint is not None and dp is not None:
-            sens = max(max(dp, 0.0) / w * wob_setpoint / dp_setpoint, 0.2)
+            if sliding:
+                sens = 1.0  # wob_setpoint is the dP setpoint's WOB: the same loop
+            else:
+                sens = max(max(dp, 0.0) / w * wob_setpoint / dp_setpoint, 0.2)
             e = (dp_setpoint - dp) / dp_setpoint
             proposals["differential_pressure"] = self._pi(
                 "differential_pressure", v, e, kp_wob / sens, dt

@@ -39,6 +39,7 @@ __all__ = ["AutoDriller"]
 _DRILLING = (1, 2)
 _GRID_WOB = 7  # points of the predicted stick-slip window in WOB ...
 _GRID_RPM = 8  # ... and in RPM
+_HARD_WOB = 0.95  # the WOB command never exceeds this share of the helical-buckling WOB
 
 
 class AutoDriller:
@@ -58,6 +59,9 @@ class AutoDriller:
     warm_start : dict, optional
         ``{formation name: {"wob": N, "rpm": rev/min}}``: where the optimiser starts in each
         formation (e.g. :meth:`drillsim.store.RunStore.optimiser_results` of an earlier run).
+    prognosis : sequence of FormationSpec, optional
+        The formation tops the driller expects (default: the scenario's formations). A
+        formation missing from it is a surprise the MSE classifier has to find.
     """
 
     def __init__(
@@ -68,6 +72,7 @@ class AutoDriller:
         mitigation: bool | None = None,
         optimise: bool = True,
         warm_start: dict | None = None,
+        prognosis=None,
     ):
         sc: Scenario = load_scenario(scenario)
         self.scenario = sc
@@ -75,6 +80,7 @@ class AutoDriller:
         self.mitigation_on = sc.controller.mitigation if mitigation is None else bool(mitigation)
         self.optimise = bool(optimise)
         self.warm_start = dict(warm_start or {})
+        self.prognosis = tuple(sc.formations if prognosis is None else prognosis)
         self.steer = RoadmapDriller(sc, steering=steering)
         from drillsim.wells.default import build_well
 
@@ -107,6 +113,7 @@ class AutoDriller:
         self.classifier = DysfunctionClassifier(sc.bit.diameter, window=30, baseline=60, dwell=6)
         self._classify_every = 10.0
         self._classified = -math.inf
+        self._mse_hist = deque(maxlen=2000)
         self.events: list = []
         self._t_prev = None
         self._formation = None
@@ -118,6 +125,11 @@ class AutoDriller:
         self._spp_off = None
         self._max_wob = math.inf
         self._rpm_cap = math.inf
+        self._wob_ceiling = math.inf
+        self._wob_at_detection = math.inf
+        self._dp_at_detection = math.inf
+        self._dp_ceiling = math.inf
+        self._fixed = None
         self._torque_drilling = None
         self._starved = 0
         self._k_ax = (None, None)
@@ -145,8 +157,8 @@ class AutoDriller:
 
     # -- the rig's knowledge -------------------------------------------------------------------
     def _formation_at(self, tvd: float):
-        current = self.scenario.formations[0]
-        for f in self.scenario.formations:
+        current = self.prognosis[0]
+        for f in self.prognosis:
             if f.top_tvd <= tvd:
                 current = f
         return current
@@ -180,18 +192,26 @@ class AutoDriller:
         c = self.config
         wob_lo = road.wob_min if road.wob_min is not None else 0.5 * road.wob
         wob_hi = road.wob_max if road.wob_max is not None else 1.5 * road.wob
-        wob_hi = min(wob_hi, c.buckling_margin * self._max_wob)
-        rpm_lo = road.rpm_min if road.rpm_min is not None else 0.5 * road.rpm
-        rpm_hi = road.rpm_max if road.rpm_max is not None else self.scenario.rig.top_drive.max_rpm
-        rpm_hi = min(rpm_hi, self.scenario.rig.top_drive.max_rpm, self._rpm_cap)
+        wob_room = 2.0 * c.wob_amplitude + 1.0  # the narrowest box the perturbation fits
+        rpm_room = 2.0 * c.rpm_amplitude + 1.0
         # figure 7.8: while another limiter holds the block, the WOB it allows is the bound
         n_held = self._held_n
         if len(self._held) >= 60 and n_held > 0.5 * len(self._held):
             # the estimate stays an amplitude above it: the perturbation does not give the
             # WOB loop the block back, and the ROP a limiter holds is not lost at its troughs
-            wob_hi = min(wob_hi, self._held_sum / n_held + 2.0 * c.wob_amplitude)
-        wob_hi = max(wob_hi, wob_lo + 2.0 * c.wob_amplitude + 1.0)
-        rpm_hi = max(rpm_hi, rpm_lo + 2.0 * c.rpm_amplitude + 1.0)
+            held = self._held_sum / n_held + 2.0 * c.wob_amplitude
+            wob_hi = max(min(wob_hi, held), wob_lo + wob_room)
+        # hard limits last, and over the roadmap's lower bounds: buckling, what the
+        # mitigation learned, the top drive's rating and its torque envelope
+        wob_hi = min(wob_hi, c.buckling_margin * self._max_wob, self._wob_ceiling)
+        wob_lo = max(min(wob_lo, wob_hi - wob_room), 0.0)
+        wob_hi = max(wob_hi, wob_lo + 1.0)
+        rpm_lo = road.rpm_min if road.rpm_min is not None else 0.5 * road.rpm
+        rpm_hi = road.rpm_max if road.rpm_max is not None else self.scenario.rig.top_drive.max_rpm
+        rpm_hi = max(rpm_hi, rpm_lo + rpm_room)
+        rpm_hi = min(rpm_hi, self.scenario.rig.top_drive.max_rpm, self._rpm_cap)
+        rpm_lo = max(min(rpm_lo, rpm_hi - rpm_room), 0.0)
+        rpm_hi = max(rpm_hi, rpm_lo + 1.0)
         return wob_lo, wob_hi, rpm_lo, rpm_hi
 
     def _update_floor(self, m: Measurements, tob: float | None) -> None:
@@ -296,6 +316,7 @@ class AutoDriller:
         self._torque_envelope(m)
         # the search window
         wob_lo, wob_hi, rpm_lo, rpm_hi = self._box(road)
+        wob_hi_road = road.wob_max if road.wob_max is not None else math.inf
         self.window.set_box(wob_lo, wob_hi, rpm_lo, rpm_hi)
         if settled:
             self._update_floor(m, tob)
@@ -323,7 +344,15 @@ class AutoDriller:
                 self.esc.constrain(lo, hi, project)
                 u = self.esc.estimate.copy()
             else:
-                u = project(np.array([road.wob, road.rpm]))
+                # the roadmap's pair within the driller's limits (and what mitigation has
+                # learned), not the window: the protocols are what protects it
+                w0, r0 = self._fixed if self._fixed is not None else (road.wob, road.rpm)
+                u = np.array(
+                    [
+                        min(max(w0, wob_lo), min(self._wob_ceiling, wob_hi_road)),
+                        min(max(r0, rpm_lo), rpm_hi),
+                    ]
+                )
         wob_sp, rpm_sp = float(u[0]), float(u[1])
         flow = base.flow_rate
         on_bottom = True
@@ -345,6 +374,9 @@ class AutoDriller:
             wob_sp = min(max(wob_sp, wob_lo), wob_hi)
             rpm_sp = min(max(rpm_sp, rpm_lo), rpm_hi)
         # rate limits (table 7.1) and the top-drive PLC
+        # a hard limit whatever asks for the WOB (optimiser, roadmap or protocol): 95 % of the
+        # helical-buckling WOB of the surveyed hole; the alarm comes at buckling_margin
+        wob_sp = min(wob_sp, _HARD_WOB * self._max_wob)
         wob_cmd = self._wob_ramp(wob_sp, dt)
         rpm_cmd = self.plc.step(rpm_sp, dt)
         self.plc.soft_torque = self._soft
@@ -358,11 +390,23 @@ class AutoDriller:
             dp_sp = road.dp_max
             if self._motor and dp_sp is None:
                 dp_sp = sc.drill_string.bha.max_dp
+            if dp_sp is not None:
+                dp_sp = min(dp_sp, self._dp_ceiling)
+            wob_reading, dp_per_wob = m.wob, None
+            if self._motor and base.steering_ratio >= 0.5 and dp is not None:
+                # sliding: the surface WOB is wall drag; drill on the motor's dP, at the dP
+                # the WOB setpoint gives through the motor's torque constant and the bit
+                bha = sc.drill_string.bha
+                mu = self._mu if self._mu is not None else 1.0
+                dp_per_wob = bha.max_dp / bha.max_torque * mu * sc.bit.diameter / 3.0
+                dp_sp = min(dp_sp, dp_per_wob * max(wob_cmd, 1.0))
+                wob_reading = None
             block = self.adr.step(
                 dt,
                 self._stiffness(m.hole_depth),
-                m.wob,
+                wob_reading,
                 m.rop,
+                dp_per_wob=dp_per_wob,
                 wob_setpoint=max(wob_cmd, 1.0),
                 rop_setpoint=road.rop_max,
                 torque=m.surface_torque if m.surface_rpm > 1.0 else None,
@@ -469,9 +513,8 @@ class AutoDriller:
         # indicators
         stick = sss > c.sss_threshold
         over = self._max_wob < math.inf and m.wob > c.buckling_margin * self._max_wob
-        self._buckling_count = (
-            self._buckling_count + 1 if (over and m.rig_state in _DRILLING) else 0
-        )
+        # rotating only: sliding, the surface WOB reading is mostly wall drag
+        self._buckling_count = self._buckling_count + 1 if (over and m.rig_state == 1) else 0
         buckling = self._buckling_count >= 5  # five readings in a row: not the hookload's noise
         stall = False
         if self._motor and dp is not None:
@@ -489,7 +532,19 @@ class AutoDriller:
             if t - self._classified >= self._classify_every:
                 self._classified = t
                 self.classifier.update(m.wob, bit_rpm, tob, m.rop)
+                self._mse_hist.append(
+                    (
+                        m.hole_depth,
+                        mechanical_specific_energy(
+                            m.wob, bit_rpm, tob, m.rop, self.scenario.bit.diameter
+                        ),
+                    )
+                )
             verdict = self.classifier.label
+            if verdict == "wear_or_balling" and self._abrupt():
+                # wear builds over hundreds of metres, balling over tens; an MSE that was
+                # at its baseline 8-20 m ago and is 15 % up now met a new rock
+                verdict = "formation_harder"
             if fresh:
                 # a prognosed formation top was just crossed: a change of the indicators
                 # is the new rock, whatever the class says -- and the rock's new baseline
@@ -515,11 +570,14 @@ class AutoDriller:
             if name is not None:
                 if self.mitigation_on:
                     mgr.start(name, t, wob_sp, rpm_sp, evidence)
+                    self._wob_at_detection = m.wob
+                    self._dp_at_detection = dp if dp is not None else math.inf
                     if name == "stick_slip":
                         # the window learns: no more WOB and no less RPM than here
                         self.window.learn(wob_sp, rpm_sp)
                     if name == "formation_change":
                         self._restart_esc(m, keep=True)
+                        self.classifier.reset()  # the new rock is the new baseline
                 else:
                     # detected and alarmed, not acted on
                     key = (name, int(t // 600.0))
@@ -553,10 +611,37 @@ class AutoDriller:
                     clear = True
         if mgr.update(t, clear) == "recovered":
             self._restart_esc(m, keep=True)
+            if kind in ("stick_slip", "vibration"):
+                # without the optimiser the pair that cleared it is kept for the formation
+                self._fixed = (self.status["wob_setpoint"], self.status["rpm_setpoint"])
+            if kind == "motor_stall":
+                # the dP limiter was too high for this motor: 80 % of the dP that alarmed
+                self._dp_ceiling = min(self._dp_ceiling, 0.8 * self._dp_at_detection)
+            if kind in ("buckling", "motor_stall"):
+                # the WOB the protocol settled on is the ceiling until the next formation,
+                # and never more than 90 % of the WOB at which the dysfunction showed
+                self._wob_ceiling = min(
+                    self._wob_ceiling,
+                    self.status["wob_setpoint"] * 1.02,
+                    0.9 * self._wob_at_detection,
+                )
             if kind != "stick_slip":
                 self.classifier.reset()
 
     _last_verdict = "normal"
+
+    def _abrupt(self) -> bool:
+        """Was MSE still at the classifier's baseline 8 to 20 m behind the bit?"""
+        ev = self.classifier._last.evidence
+        if not self._mse_hist or "mse_base" not in ev:
+            return False
+        md = self._mse_hist[-1][0]
+        back = [e for d, e in self._mse_hist if md - 20.0 <= d <= md - 8.0]
+        if len(back) < 3:
+            return False
+        return abs(float(np.median(back)) / ev["mse_base"] - 1.0) < 0.5 * (
+            self.classifier.change_threshold
+        )
 
     def _restart_esc(self, m, keep: bool) -> None:
         """Start the optimiser again from the setpoints of the moment (or the warm start)."""
@@ -581,6 +666,8 @@ class AutoDriller:
         self.plc.soft_torque = False
         self._entered = m.time
         self._rpm_cap = math.inf
+        self._wob_ceiling = math.inf
+        self._fixed = None
         self._torque_drilling = None
         self.classifier.reset()
         if self.manager.active:

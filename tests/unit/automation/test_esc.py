@@ -1,0 +1,118 @@
+"""Extremum seeking on static maps with a known optimum (seed 7.1-7.2, figures 7.5-7.6)."""
+
+import numpy as np
+import pytest
+
+from drillsim.automation import ExtremumSeeker, OperatingWindow
+
+LO = np.array([60e3, 80.0])  # WOB [N], RPM [rev/min]: the search box
+HI = np.array([200e3, 200.0])
+
+
+def seeker(**kw):
+    # the scenario defaults: 8 kN and 8 rev/min at 300 s and 200 s periods
+    return ExtremumSeeker([8e3, 8.0], [300.0, 200.0], kw.pop("gain", 6e-4), **kw)
+
+
+def drive(esc, objective, steps, lo=LO, hi=HI, project=None, start=0):
+    """Run the loop at 1 Hz; return the estimate after every step."""
+    out = np.empty((steps, 2))
+    for k in range(steps):
+        u = esc.current
+        esc.step(objective(u, start + k), 1.0, lo, hi, project)
+        out[k] = esc.estimate
+    return out
+
+
+def concave(top):
+    """A concave ROP-like map [m/h] with its maximum at ``top`` (WOB [N], RPM)."""
+    w0, r0 = top
+
+    def j(u, _k):
+        return 60.0 - 40.0 * ((u[0] - w0) / 70e3) ** 2 - 40.0 * ((u[1] - r0) / 60.0) ** 2
+
+    return j
+
+
+def test_converges_to_an_interior_maximum():
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    est = drive(esc, concave((150e3, 150.0)), 8000)
+    # tolerance: a quarter of the perturbation amplitude, the estimate's residual wander
+    assert np.allclose(est[-1], [150e3, 150.0], atol=[2e3, 2.0])
+    # and it stays there: the last 2000 s do not drift
+    assert np.ptp(est[-2000:, 0]) < 2e3 and np.ptp(est[-2000:, 1]) < 2.0
+
+
+def test_a_maximum_on_a_limit_is_held_one_amplitude_inside():
+    # ROP grows with WOB and RPM (the bit model is bilinear): the optimum is the top corner
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    est = drive(esc, lambda u, _k: 1e-7 * u[0] * u[1], 6000)
+    # the perturbation keeps its room: the estimate sits one amplitude inside the box
+    assert est[-1] == pytest.approx(HI - [8e3, 8.0], abs=1e-6)
+
+
+def test_reconverges_after_a_formation_change():
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    soft, hard = concave((150e3, 150.0)), concave((110e3, 175.0))
+
+    def j(u, k):
+        return soft(u, k) if k < 8000 else 0.7 * hard(u, k)  # the rock changes at 8000 s
+
+    est = drive(esc, j, 16000)
+    assert np.allclose(est[7999], [150e3, 150.0], atol=[2e3, 2.0])
+    assert np.allclose(est[-1], [110e3, 175.0], atol=[2e3, 2.0])
+
+
+def first_within(est, target, tol):
+    ok = np.all(np.abs(est - target) <= tol, axis=1)
+    return int(np.argmax(ok)) if ok.any() else len(est)
+
+
+def test_warm_start_reaches_the_optimum_sooner():
+    top = np.array([150e3, 150.0])
+    tol = np.array([3e3, 3.0])
+    cold = seeker()
+    cold.reset([90e3, 100.0])
+    t_cold = first_within(drive(cold, concave(top), 8000), top, tol)
+    warm = seeker()
+    warm.reset(top + np.array([5e3, -5.0]))  # last run's best, the rock a little different
+    t_warm = first_within(drive(warm, concave(top), 8000), top, tol)
+    assert t_warm < 0.5 * t_cold < 4000
+
+
+def test_non_box_constraint_is_respected():
+    # stick-slip window: below 120 rev/min no WOB above 100 kN
+    w = OperatingWindow()
+    w.set_box(*LO, *HI)
+    w.set_predicted_floor([60e3, 100e3, 101e3, 200e3], [80.0, 80.0, 160.0, 160.0])
+    esc = seeker()
+    esc.reset([90e3, 100.0])
+    # the unconstrained top (180 kN, 100 rev/min) lies in the forbidden corner
+    est = drive(esc, concave((180e3, 100.0)), 8000, project=lambda u: w.project(u, [8e3, 8.0]))
+    for u in est[::50]:
+        assert u[1] - 8.0 >= w.rpm_floor(u[0] + 8e3) - 1e-6
+    assert est[-1][0] < 100e3  # it settled below the WOB where the floor jumps
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(amplitudes=[1.0, 1.0], periods=[100.0, 100.0], gain=1e-3), "differ"),
+        (dict(amplitudes=[1.0], periods=[100.0, 50.0], gain=1e-3), "one per input"),
+        (dict(amplitudes=[1.0, -1.0], periods=[100.0, 50.0], gain=1e-3), "amplitudes"),
+        (dict(amplitudes=[1.0, 1.0], periods=[100.0, 50.0], gain=0.0), "gain"),
+    ],
+)
+def test_bad_configuration_is_named(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        ExtremumSeeker(**kwargs)
+
+
+def test_a_non_finite_objective_is_refused():
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    with pytest.raises(ValueError, match="objective must be finite"):
+        esc.step(float("nan"), 1.0, LO, HI)

@@ -1,0 +1,80 @@
+"""Search window (roadmap box, stick-slip floor, learned points) and the protocol runner."""
+
+import json
+
+import numpy as np
+import pytest
+
+from drillsim.automation import MitigationManager, OperatingWindow, predicted_rpm_floor
+from drillsim.automation.mitigation import StickSlipMonitor
+from drillsim.wells.default import default_well
+
+
+def window():
+    w = OperatingWindow()
+    w.set_box(50e3, 200e3, 60.0, 180.0)
+    return w
+
+
+def test_projection_raises_rpm_then_lowers_wob():
+    w = window()
+    w.set_predicted_floor([50e3, 100e3, 150e3, 200e3], [60.0, 100.0, 140.0, 200.0])
+    # at 120 kN the floor is 116 rev/min: RPM is raised to it
+    assert w.project([120e3, 90.0]) == pytest.approx([120e3, 116.0])
+    # at 190 kN the floor (188) is above the top drive's 180: WOB comes down to where the
+    # floor is 180, 150 kN + 40 / (60 / 50 kN) = 183.3 kN
+    u = w.project([190e3, 90.0])
+    assert u[0] == pytest.approx(150e3 + 40.0 / (60.0 / 50e3), rel=1e-6)
+    assert u[1] == pytest.approx(180.0)
+    assert w.feasible(*u)
+
+
+def test_learned_stick_slip_excludes_its_quadrant():
+    w = window()
+    w.learn(120e3, 100.0)
+    assert w.rpm_floor(130e3) == pytest.approx(110.0)  # margin 10 rev/min above it
+    assert w.rpm_floor(100e3) == pytest.approx(60.0)  # less WOB: not excluded
+    w.forget()
+    assert w.rpm_floor(130e3) == pytest.approx(60.0)
+
+
+def test_predicted_floor_rises_with_wob():
+    # the default well's string at 3,000 m, the DSATS friction of its sandstone
+    well = default_well()
+    wob = np.array([50e3, 150e3, 250e3])
+    rpm = np.array([40.0, 80.0, 120.0, 160.0, 200.0])
+    floor = predicted_rpm_floor(well.string, 3000.0, well.bit_diameter, 0.72, wob, rpm)
+    # stick-slip where the field finds it: more WOB needs more RPM to stay smooth
+    assert floor[0] <= floor[1] <= floor[2]
+    assert floor[0] < floor[2]
+
+
+def test_protocol_steps_dwell_and_recovery():
+    mgr = MitigationManager(dwell=100.0)
+    mgr.start("stick_slip", 0.0, 150e3, 100.0, {"sss": 0.9})
+    assert mgr.active and mgr.code == 1 and mgr.alarm == 2
+    ev = json.loads(mgr.events[0][2])
+    assert ev["dysfunction"] == "stick_slip" and ev["evidence"]["sss"] == 0.9
+    names = []
+    for t in range(1, 400):
+        clear = t >= 150  # the indicator clears at 150 s
+        if mgr.update(float(t), clear) == "recovered":
+            break
+        names.append(mgr.action.text)
+    # three actions held 90, 90 and 120 s; recovery needs the last step held, then 100 s clear
+    assert names[0].startswith("raise RPM") and names[100].startswith("soft torque")
+    assert names[-1].startswith("lower WOB 20")
+    assert t == 300
+    assert not mgr.active and mgr.alarm == 0
+    assert [e[1] for e in mgr.events].count("recovered") == 1
+
+
+def test_stick_slip_monitor_reads_the_bit_speed_oscillation():
+    mon = StickSlipMonitor(window=20.0)
+    t = np.arange(60)
+    bit = 100.0 * (1.0 + 0.8 * np.sin(2 * np.pi * 0.2 * t + 0.3))  # SSS 0.8 at 0.2 Hz
+    for b in bit:
+        v = mon.update(b, 100.0)
+    # sampled at 1 Hz the peaks are caught to within sin(72 deg) = 0.95
+    assert 0.7 < v <= 0.8
+    assert mon.update(float("nan"), 100.0) == 0.0  # pumps off: no MWD reading

@@ -1,0 +1,199 @@
+"""The automated driller in the simulator: each dysfunction detected, mitigated and recovered
+from, from the sensors alone; and a warm start that reaches the optimum sooner.
+
+Every case is the built-in ``short`` scenario (150 m below a 1,200 m shoe) with one change
+that provokes the dysfunction, run through ``Simulator.step`` like an outside controller.
+"""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from drillsim.automation import AutoDriller
+from drillsim.engine import run_scenario
+from drillsim.engine.simulator import Simulator
+from drillsim.scenario import load_scenario, scenario_yaml
+from drillsim.store import RunStore
+
+
+def short(edit):
+    data = yaml.safe_load(scenario_yaml("short"))
+    edit(data)
+    return load_scenario(data)
+
+
+def drill(sc, steps, **kw):
+    """Run the automated driller for ``steps`` seconds; truth and readings as arrays."""
+    sim = Simulator(sc)
+    ctl = AutoDriller(sc, **kw)
+    m = sim.reset()
+    rows, events = [], []
+    for _ in range(steps):
+        sp = ctl.step(m)
+        m = sim.step(sp)
+        t = sim.truth
+        rows.append(
+            (
+                m.time,
+                m.rig_state,
+                t["wob"],
+                t["max_wob"],
+                t["sss"],
+                t["motor_dp"],
+                ctl.manager.code,
+                t["tvd"],
+            )
+        )
+        events.extend(ctl.events)
+        ctl.events.clear()
+        if m.done:
+            break
+    cols = ("t", "state", "wob", "max_wob", "sss", "motor_dp", "mitigation", "tvd")
+    return dict(zip(cols, np.array(rows).T, strict=True)), events, ctl
+
+
+def kinds(events):
+    return [e[1] for e in events]
+
+
+def first(events, kind, dysfunction=None):
+    for e in events:
+        if e[1] == kind and (dysfunction is None or dysfunction in e[2]):
+            return e
+    raise AssertionError(f"no {kind} event for {dysfunction}: {kinds(events)}")
+
+
+def stick_slip_prone(d):
+    # a strongly velocity-weakening rock at a pair deep in its stick-slip region
+    d["formations"][0].update(aggressiveness=1.3, static_friction_ratio=2.4)
+    d["roadmap"][0].update(
+        wob="12 t", rpm=90, wob_min="3 t", wob_max="15 t", rpm_min=60, rpm_max=160
+    )
+    d["roadmap"][0]["rop_max"] = "200 m/h"
+
+
+def test_stick_slip_detected_mitigated_and_recovered():
+    sc = short(stick_slip_prone)
+    log, events, _ = drill(sc, 1500, optimise=False)
+    start = first(events, "mitigation", "stick_slip")
+    evidence = json.loads(start[2])["evidence"]
+    # detected from the MWD bit speed, over the alarm threshold (0.5, the scenario default)
+    assert evidence["sss"] > 0.5
+    assert any("soft torque on" in e[2] for e in events if e[1] == "mitigation_step")
+    done = first(events, "recovered", "stick_slip")
+    after = (log["t"] > done[0]) & (log["state"] == 1)
+    assert after.sum() > 200
+    # after recovery the truth is smooth drilling: SSS well under the threshold
+    assert np.percentile(log["sss"][after], 95) < 0.5
+    assert any(e[1] == "alarm" and "severity 2" in e[2] for e in events)
+
+
+def test_stick_slip_without_mitigation_is_only_alarmed():
+    sc = short(stick_slip_prone)
+    log, events, _ = drill(sc, 1500, optimise=False, mitigation=False)
+    assert "mitigation" not in kinds(events)
+    assert any(e[1] == "alarm" and "mitigation off" in e[2] for e in events)
+    rotating = log["state"] == 1
+    assert np.mean(log["sss"][rotating] > 0.5) > 0.8  # it goes on in stick-slip
+
+
+def test_buckling_limit_approached_then_wob_reduced():
+    def light_bha(d):
+        # no collars: the helical-buckling WOB (~53 kN) is far below the roadmap's 14 t
+        comps = d["drill_string"]["components"]
+        d["drill_string"]["components"] = [c for c in comps if c["kind"] != "collar"]
+        d["roadmap"][0].update(wob="14 t", rpm=150, rop_max="300 m/h")
+
+    log, events, _ = drill(short(light_bha), 1500, optimise=False)
+    start = first(events, "mitigation", "buckling")
+    ev = json.loads(start[2])["evidence"]
+    assert ev["wob_N"] > 0.9 * ev["buckling_wob_N"]  # detected at the alarm margin
+    first(events, "recovered", "buckling")
+    # the hard limit is never crossed: WOB stays under the helical-buckling WOB throughout
+    assert np.all(log["wob"] <= log["max_wob"])
+    late = log["t"] > 600
+    assert np.all(log["wob"][late] <= 0.85 * log["max_wob"][late])
+
+
+def test_motor_stall_detected_and_backed_off():
+    def stall_prone(d):
+        # a weak motor (3,000 ft.lbf) and a dP limit above its stall pressure: only the
+        # stall protocol is left to protect it
+        d["drill_string"]["bha"] = {
+            "type": "bent_motor",
+            "max_flow": "2650 L/min",
+            "max_dp": "750 psi",
+            "max_torque": "3000 ft.lbf",
+            "stall_dp": "1350 psi",
+        }
+        d["roadmap"][0].update(wob="12 t", rpm=60, rop_max="300 m/h", dp_max="2000 psi")
+
+    sc = short(stall_prone)
+    log, events, _ = drill(sc, 4000, optimise=False)
+    start = first(events, "mitigation", "motor_stall")
+    ev = json.loads(start[2])
+    assert ev["severity"] == 3
+    # seen from the standpipe: motor dP over 85 % of the stall pressure (9.3 MPa)
+    assert ev["evidence"]["motor_dp_Pa"] > 0.85 * 1350 * 6894.76
+    first(events, "recovered", "motor_stall")
+    # the same hour without the protocols: the motor spends far more time stalled
+    off, _, _ = drill(sc, 4000, optimise=False, mitigation=False)
+
+    def stalled(lg):
+        drilling = np.isin(lg["state"], (1, 2))
+        return np.mean(lg["motor_dp"][drilling] >= 1350 * 6894.76)
+
+    # measured 2.8 % against 22 %: at least a factor four is asked
+    assert stalled(log) < 0.25 * stalled(off)
+
+
+def test_unexpected_formation_found_by_the_mse_classifier():
+    sc = load_scenario("short")
+    # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it
+    log, events, ctl = drill(sc, 12000, prognosis=sc.formations[:1])
+    start = first(events, "mitigation", "formation_change")
+    ev = json.loads(start[2])["evidence"]
+    assert ev["verdict"] == "formation_harder"
+    assert ev["mse"] > 0.15  # MSE up beyond the classifier's change threshold
+    # found after the bit entered the sand (top 1,280 m TVD), within a few metres of it
+    tvd_found = log["tvd"][np.searchsorted(log["t"], start[0])]
+    assert 1280.0 < tvd_found < 1290.0
+    assert any(e[1] == "recovered" and "formation_change" in e[2] for e in events)
+    assert ctl._formation.name == "Shale"  # the prognosis still says shale: no cheating
+
+
+def test_warm_start_reaches_the_optimum_sooner(tmp_path):
+    def open_rop(d):
+        # no ROP limit and one rock: the optimum is a WOB-RPM point the optimiser must find
+        d["formations"] = d["formations"][:1]
+        d["roadmap"][0].update(
+            wob="6 t", rpm=100, wob_min="3 t", wob_max="14 t", rpm_min=60, rpm_max=200
+        )
+        d["roadmap"][0]["rop_max"] = "400 m/h"
+
+    sc = short(open_rop)
+    cold = run_scenario(sc, tmp_path).summary
+    warm = run_scenario(sc, tmp_path, warm_start=cold["run_id"]).summary
+    store = RunStore(tmp_path)
+    best = store.optimiser_results(cold["run_id"])["Shale"]
+    assert store.run(warm["run_id"])["extra"]["warm_start"] == cold["run_id"]
+    times = []
+    for run in (cold["run_id"], warm["run_id"]):
+        log = store.log(run)
+        on = log[log["rig_state [-]"] == 1]
+        rop = on["rop [m/s]"].rolling(120).mean() * 3600.0
+        # the time on bottom until the ROP first comes within 5 % of the best the cold run
+        # found (its smoothed objective, m/h)
+        reached = np.flatnonzero(rop.to_numpy() >= 0.95 * best["objective"])
+        times.append(reached[0] if reached.size else len(on))
+    store.close()
+    assert times[1] < 0.5 * times[0], times
+    assert warm["average_rop_m_per_h"] > cold["average_rop_m_per_h"]
+
+
+@pytest.mark.parametrize("bad", [-1, 999])
+def test_warm_start_from_a_run_without_results_is_refused(tmp_path, bad):
+    with pytest.raises(ValueError, match="no run"):
+        run_scenario("short", tmp_path, warm_start=bad)
