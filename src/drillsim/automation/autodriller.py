@@ -218,6 +218,8 @@ class Autodriller:
             proposals["differential_pressure"] = self._pi(
                 "differential_pressure", v, e, kp_wob / sens, dt
             )
+            if dp > 1.1 * dp_setpoint:  # the motor nears stall: stop feeding
+                proposals["differential_pressure"] = min(proposals["differential_pressure"], 0.0)
         self.active = min(proposals, key=proposals.get)
         self.block_speed = min(max(proposals[self.active], 0.0), self.max_block_speed)
         self.proposals = proposals

@@ -126,6 +126,7 @@ class AutoDriller:
         self._max_wob = math.inf
         self._rpm_cap = math.inf
         self._wob_ceiling = math.inf
+        self._sliding = False
         self._wob_at_detection = math.inf
         self._dp_at_detection = math.inf
         self._dp_ceiling = math.inf
@@ -207,7 +208,7 @@ class AutoDriller:
         wob_lo = max(min(wob_lo, wob_hi - wob_room), 0.0)
         wob_hi = max(wob_hi, wob_lo + 1.0)
         rpm_lo = road.rpm_min if road.rpm_min is not None else 0.5 * road.rpm
-        rpm_hi = road.rpm_max if road.rpm_max is not None else self.scenario.rig.top_drive.max_rpm
+        rpm_hi = road.rpm_max if road.rpm_max is not None else 1.5 * road.rpm
         rpm_hi = max(rpm_hi, rpm_lo + rpm_room)
         rpm_hi = min(rpm_hi, self.scenario.rig.top_drive.max_rpm, self._rpm_cap)
         rpm_lo = max(min(rpm_lo, rpm_hi - rpm_room), 0.0)
@@ -233,14 +234,19 @@ class AutoDriller:
         w = self.window
         wob = np.linspace(w.wob_lo, w.wob_hi, _GRID_WOB)
         rpm = np.linspace(max(w.rpm_lo, 10.0), w.rpm_hi, _GRID_RPM)
-        floor = predicted_rpm_floor(
-            self._string,
-            m.hole_depth,
-            self.scenario.bit.diameter,
-            self._mu,
-            wob,
-            rpm,
-            self.config.sss_threshold,
+        # with a motor the bit turns at rotary + motor speed, and so does its friction
+        motor = self._motor_rpm(m)
+        floor = (
+            predicted_rpm_floor(
+                self._string,
+                m.hole_depth,
+                self.scenario.bit.diameter,
+                self._mu,
+                wob,
+                rpm + motor,
+                self.config.sss_threshold,
+            )
+            - motor
         )
         w.set_predicted_floor(wob, floor)
         self._floor_key = (*key, self._mu)
@@ -296,11 +302,7 @@ class AutoDriller:
             if (self._torque_off is not None and m.surface_rpm > 1.0)
             else None
         )
-        motor_rpm = 0.0
-        if self._motor:
-            bha = sc.drill_string.bha
-            motor_rpm = 60.0 * bha.rev_per_volume * min(m.flow_in, bha.max_flow)
-        bit_rpm = m.surface_rpm + motor_rpm
+        bit_rpm = m.surface_rpm + self._motor_rpm(m)
         dp = None
         if self._motor and self._spp_off is not None and m.spp > 0 and m.rig_state in _DRILLING:
             self._dp.append(m.spp - self._spp_off)
@@ -393,13 +395,20 @@ class AutoDriller:
             if dp_sp is not None:
                 dp_sp = min(dp_sp, self._dp_ceiling)
             wob_reading, dp_per_wob = m.wob, None
-            if self._motor and base.steering_ratio >= 0.5 and dp is not None:
-                # sliding: the surface WOB is wall drag; drill on the motor's dP, at the dP
-                # the WOB setpoint gives through the motor's torque constant and the bit
+            slide = self._motor and base.steering_ratio >= 0.5
+            if slide != self._sliding:
+                # rotate <-> slide: the bit's speed and so the ROP per WOB jump; the block
+                # starts again from rest rather than at a speed the new mode cannot drill
+                self.adr.suspend()
+                self._sliding = slide
+            if slide and dp is not None:
+                # sliding: the surface WOB is wall drag; drill on the motor's dP, at 80 % of
+                # the dP limit (the driller's sliding practice). The loop is tuned on the
+                # motor's torque constant and the bit with a nominal friction of 1 (the
+                # estimate from rotating torque carries the string's extra drag)
                 bha = sc.drill_string.bha
-                mu = self._mu if self._mu is not None else 1.0
-                dp_per_wob = bha.max_dp / bha.max_torque * mu * sc.bit.diameter / 3.0
-                dp_sp = min(dp_sp, dp_per_wob * max(wob_cmd, 1.0))
+                dp_per_wob = bha.max_dp / bha.max_torque * 1.0 * sc.bit.diameter / 3.0
+                dp_sp = 0.8 * dp_sp
                 wob_reading = None
             block = self.adr.step(
                 dt,
@@ -496,6 +505,13 @@ class AutoDriller:
         if math.isinf(self._rpm_cap) or cap < self._rpm_cap:
             self._rpm_cap = min(cap, td.max_rpm)
 
+    def _motor_rpm(self, m: Measurements) -> float:
+        """The motor's no-load speed at the flow read [rev/min] (0 without a motor)."""
+        if not self._motor:
+            return 0.0
+        bha = self.scenario.drill_string.bha
+        return 60.0 * bha.rev_per_volume * min(m.flow_in, bha.max_flow)
+
     def _td_limit(self, rpm: float) -> float:
         td = self.scenario.rig.top_drive
         r = max(abs(rpm), 1e-9)
@@ -549,6 +565,9 @@ class AutoDriller:
                 # a prognosed formation top was just crossed: a change of the indicators
                 # is the new rock, whatever the class says -- and the rock's new baseline
                 verdict = "normal"
+        if mgr.active and stall and mgr.running.name != "motor_stall" and self.mitigation_on:
+            # a stall (severity 3) does not wait for a lesser protocol to finish
+            mgr.abandon(t, "a motor stall takes precedence")
         if not mgr.active:
             name, evidence = None, {}
             if stall:

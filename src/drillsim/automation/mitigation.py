@@ -23,7 +23,9 @@ MSE rise      the MSE/DS/DOC classifier                       formation change: 
                                                               -10 %, then pick up and spin;
                                                               vibration: RPM +15 %, WOB -10 %
 motor stall   motor dP (SPP on bottom less off bottom) over   stop the block and WOB -25 %;
-              ``margin`` x stall dP                           pick up off bottom if stalled
+              ``margin`` x stall dP                           pick up off bottom; back to
+                                                              drilling with the dP limit at
+                                                              80 % of the dP that alarmed
 ============  ==============================================  =================================
 """
 
@@ -115,7 +117,8 @@ def default_protocols() -> dict[str, Protocol]:
         "motor_stall": Protocol(
             "motor_stall",
             (
-                Action("stop the block, WOB -25 %", 30.0, wob_factor=0.75, stop_block=True),
+                Action("stop the block, WOB -25 %", 10.0, wob_factor=0.75, stop_block=True),
+                Action("pick up off bottom", 30.0, wob_factor=0.75, off_bottom=True),
                 Action("back to drilling at WOB -25 %", 60.0, wob_factor=0.75),
             ),
             severity=3,

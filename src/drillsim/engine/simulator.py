@@ -525,8 +525,13 @@ class Simulator:
         if rop > rop_cap:
             rop = rop_cap
             clipped.append("rop")
+        # a motor turns the bit at rotary + motor speed: the bit's velocity weakening acts at
+        # that speed, where the friction curve is flat -- the severity is the one at the bit's
+        # speed (the motor's torque follows its dP, not the bit's speed)
         self.sss = (
-            self._severity(self.wob, rpm, sp.soft_torque) if (on_bottom and not sliding) else 0.0
+            self._severity(self.wob, rpm + motor_rpm, sp.soft_torque)
+            if (on_bottom and not sliding)
+            else 0.0
         )
         # [Hz] first torsional mode of the string: 0.21 Hz for the default well's 3.3 km
         # (natural_frequencies of its lumped model); the stick-slip cycle runs near it

@@ -290,8 +290,8 @@ class RoadmapStep(_Model):
 
     ``wob`` and ``rpm`` are the nominal pair: the fixed-parameter driller drills at them and
     the optimiser starts from them. ``wob_min``/``wob_max`` and ``rpm_min``/``rpm_max`` bound
-    the optimiser's search (default: half and 1.5 times the nominal WOB; half the nominal RPM
-    and the top drive's rating). ``rop_max``, ``torque_max`` and ``dp_max`` are the
+    the optimiser's search (default: half and 1.5 times the nominal values; RPM never above
+    the top drive's rating). ``rop_max``, ``torque_max`` and ``dp_max`` are the
     autodriller's limiter setpoints (ROP, surface torque, motor differential pressure).
     """
 

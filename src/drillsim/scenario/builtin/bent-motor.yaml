@@ -39,9 +39,11 @@ mud:
   density: 1.25 sg
   fann: {600: 55, 300: 35, 200: 28, 100: 20, 6: 8, 3: 7}
 roadmap:   # the driller's parameters by depth
-  - {from_md: 0 m, wob: 12 t, rpm: 60, flow_rate: 2200 L/min, rop_max: 60 m/h}
-  - {from_md: 1900 m, wob: 15 t, rpm: 60, flow_rate: 2200 L/min, rop_max: 60 m/h}
-  - {from_md: 2700 m, wob: 17 t, rpm: 60, flow_rate: 2100 L/min, rop_max: 50 m/h}
+  # a 1.5 deg bent housing is rotated at no more than 80 rev/min; the dP limit sits below the
+  # motor's 750 psi rating
+  - {from_md: 0 m, wob: 12 t, rpm: 60, flow_rate: 2200 L/min, wob_min: 6 t, wob_max: 18 t, rpm_min: 40, rpm_max: 80, rop_max: 60 m/h, dp_max: 650 psi}
+  - {from_md: 1900 m, wob: 15 t, rpm: 60, flow_rate: 2200 L/min, wob_min: 8 t, wob_max: 20 t, rpm_min: 40, rpm_max: 80, rop_max: 60 m/h, dp_max: 650 psi}
+  - {from_md: 2700 m, wob: 17 t, rpm: 60, flow_rate: 2100 L/min, wob_min: 8 t, wob_max: 22 t, rpm_min: 40, rpm_max: 80, rop_max: 50 m/h, dp_max: 650 psi}
 sensors:
   mwd_bit_to_sensor: 12 m
   survey_interval: 28.5 m
