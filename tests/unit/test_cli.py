@@ -60,3 +60,10 @@ def test_sss_map_writes_a_png(tmp_path):
     res = runner.invoke(app, ["sss-map", "-o", str(out), "--points", "3", "--duration", "5"])
     assert res.exit_code == 0, res.output
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_run_refuses_a_bad_driller_and_warm_start(tmp_path):
+    r = runner.invoke(app, ["run", "short", "--store", str(tmp_path), "--driller", "manual"])
+    assert r.exit_code != 0 and "--driller" in r.output
+    r = runner.invoke(app, ["run", "short", "--store", str(tmp_path), "--warm-start", "4"])
+    assert r.exit_code != 0 and "no run 4" in r.output

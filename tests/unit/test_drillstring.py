@@ -70,3 +70,16 @@ def test_bad_component(kwargs, message):
 def test_empty_string():
     with pytest.raises(ValueError, match="at least one component"):
         DrillString(())
+
+
+def test_axial_stiffness_is_springs_in_series():
+    from drillsim.drillstring import STEEL, Component, DrillString, axial_stiffness
+
+    pipe = Component("drill_pipe", 0.127, 0.1086, 2000.0)
+    collar = Component("collar", 0.165, 0.0714, 100.0)
+    s = DrillString((collar, pipe))
+    e = STEEL.youngs_modulus
+    expected = 1.0 / (100.0 / (e * collar.steel_area) + 1900.0 / (e * pipe.steel_area))
+    assert axial_stiffness(s, 2000.0) == pytest.approx(expected, rel=1e-12)
+    # a longer string is softer, in proportion to the pipe's share
+    assert axial_stiffness(s, 3000.0) < axial_stiffness(s, 2000.0)

@@ -40,6 +40,7 @@ _DRILLING = (1, 2)
 _GRID_WOB = 7  # points of the predicted stick-slip window in WOB ...
 _GRID_RPM = 8  # ... and in RPM
 _HARD_WOB = 0.95  # the WOB command never exceeds this share of the helical-buckling WOB
+_MU_LOW = 0.5  # the least bit-rock friction assumed when WOB is inferred from motor dP [-]
 
 
 class AutoDriller:
@@ -407,8 +408,12 @@ class AutoDriller:
                 # motor's torque constant and the bit with a nominal friction of 1 (the
                 # estimate from rotating torque carries the string's extra drag)
                 bha = sc.drill_string.bha
-                dp_per_wob = bha.max_dp / bha.max_torque * 1.0 * sc.bit.diameter / 3.0
-                dp_sp = 0.8 * dp_sp
+                per_mu = bha.max_dp / bha.max_torque * sc.bit.diameter / 3.0  # [Pa/N]
+                dp_per_wob = per_mu * 1.0
+                # and never more dP than the WOB limit gives with the least bit friction the
+                # driller allows for (0.5, PDC in soft rock): the true WOB stays under it
+                wob_limit = min(wob_hi, wob_hi_road)
+                dp_sp = min(0.8 * dp_sp, per_mu * _MU_LOW * wob_limit)
                 wob_reading = None
             block = self.adr.step(
                 dt,

@@ -102,3 +102,36 @@ def test_top_drive_envelope():
     assert td.torque_limit(50.0) == 60e3
     assert td.torque_limit(220.0) == pytest.approx(30e3)
     assert td.limit_rpm(300.0) == (220.0, True)
+
+
+def test_block_control_builds_wob_through_the_string_compliance():
+    from drillsim.drillstring import axial_stiffness
+
+    sim = Simulator("short")
+    m = sim.reset()
+    while m.bit_depth < m.hole_depth - 1e-6:  # lower to bottom first
+        m = sim.step(Setpoints(rpm=120.0, flow_rate=0.036, block_speed=0.05))
+    k = axial_stiffness(sim.string, sim.hole_depth)
+    assert sim.axial_stiffness == pytest.approx(k)
+    w0, rop0 = sim.wob, sim.rop
+    m = sim.step(Setpoints(rpm=120.0, flow_rate=0.036, block_speed=0.01))
+    # one explicit step of dWOB/dt = K (v - ROP) with the previous ROP
+    assert sim.wob == pytest.approx(max(w0 + k * (0.01 - rop0) * sim.dt, 0.0), rel=1e-9)
+    # held at a block speed the bit can follow, the WOB settles where ROP(WOB) = v
+    for _ in range(600):
+        m = sim.step(Setpoints(rpm=120.0, flow_rate=0.036, block_speed=0.01))
+    assert sim.rop == pytest.approx(0.01, rel=0.01)
+    assert m.rig_state == 1 and sim.wob > 0
+
+
+def test_soft_torque_setpoint_lowers_the_severity():
+    sim = Simulator("short")
+    sim.reset()
+    sim._refresh()
+    # 80 kN at 120 rev/min in the short well's shale: full stick-slip (the bit stops) with a
+    # stiff drive; the impedance-matched drive absorbs it (docs/dynamics.md: 1.17 -> 0.03
+    # on the default well)
+    stiff = sim._severity(80e3, 120.0)
+    soft = sim._severity(80e3, 120.0, soft=True)
+    assert stiff > 1.0
+    assert soft < 0.2

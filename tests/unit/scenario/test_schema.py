@@ -94,3 +94,19 @@ def test_cli_scenario_commands(tmp_path):
     assert res.exit_code == 2
     assert not (tmp_path / "st").exists()  # nothing written before the scenario is valid
     assert runner.invoke(app, ["scenario", "validate", "short"]).exit_code == 0
+
+
+def test_roadmap_bounds_are_checked():
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0].update(wob_min="12 t", wob_max="11 t")
+    with pytest.raises(ScenarioError, match="wob_min"):
+        load_scenario(data)
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0].update(rpm_max=100)  # the nominal pair is 150 rev/min
+    with pytest.raises(ScenarioError, match=r"rpm \(150\) is above rpm_max"):
+        load_scenario(data)
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["controller"] = {"automation": {"wob_rate": "2 klbf/min", "rpm_period": "5 min"}}
+    a = load_scenario(data).controller.automation
+    assert a.wob_rate == pytest.approx(2 * 4448.2216 / 60, rel=1e-6)
+    assert a.rpm_period == 300.0

@@ -35,3 +35,23 @@ def test_a_dead_writer_leaves_an_interrupted_run(tmp_path):
     st = RunStore(tmp_path)
     run = st.runs()[0]
     assert run["state"] == "interrupted" and run["samples"] == 5
+
+
+def test_optimiser_results_round_trip_and_errors(tmp_path):
+    import pytest
+
+    st = RunStore(tmp_path)
+    w = st.new_run("demo", "x", [("a", "m")], extra={"driller": "auto"})
+    w.optimiser({"Shale": {"wob": 1e5, "rpm": 150.0, "objective": 60.0}})
+    w.optimiser({"Shale": {"wob": 1.1e5, "rpm": 155.0, "objective": 62.0}})  # replaces
+    w.finish("finished", {})
+    assert st.optimiser_results(w.run_id) == {
+        "Shale": {"wob": 1.1e5, "rpm": 155.0, "objective": 62.0}
+    }
+    assert st.run(w.run_id)["extra"] == {"driller": "auto"}
+    other = st.new_run("demo", "x", [("a", "m")])
+    other.finish("finished", {})
+    with pytest.raises(ValueError, match="recorded no optimiser results"):
+        st.optimiser_results(other.run_id)
+    with pytest.raises(ValueError, match="no run 99"):
+        st.optimiser_results(99)
