@@ -104,6 +104,28 @@ def write_report(store, run_id: int, path) -> Path:
         fig.tight_layout()
         figs.append((f"{xname.capitalize()} logs", _png(fig)))
 
+    # the automated driller: setpoints against readings, the limiter in control, stick-slip
+    if "active_limiter [-]" in lg.columns and lg["active_limiter [-]"].max() > 0:
+        x = lg["hole_depth [m]"].to_numpy()
+        fig, axes = plt.subplots(4, 1, figsize=(11, 9), sharex=True)
+        axes[0].plot(x, lg["wob_surface [N]"].to_numpy() * 1e-3, lw=0.5, label="surface WOB")
+        axes[0].plot(x, lg["wob_setpoint [N]"].to_numpy() * 1e-3, lw=0.8, label="setpoint")
+        axes[0].set_ylabel("WOB [kN]", fontsize=8)
+        axes[1].plot(x, lg["surface_rpm [rpm]"].to_numpy(), lw=0.5, label="surface RPM")
+        axes[1].plot(x, lg["rpm_setpoint [rpm]"].to_numpy(), lw=0.8, label="setpoint")
+        axes[1].set_ylabel("RPM [rev/min]", fontsize=8)
+        axes[2].plot(x, lg["active_limiter [-]"].to_numpy(), ".", ms=1)
+        axes[2].set_yticks([0, 1, 2, 3, 4], ["none", "WOB", "ROP", "torque", "dP"])
+        axes[2].set_ylabel("active limiter", fontsize=8)
+        axes[3].plot(x, lg["sss [-]"].to_numpy(), lw=0.5, label="SSS (truth)")
+        axes[3].plot(x, lg["mitigation [-]"].to_numpy(), lw=0.8, label="mitigation code")
+        axes[3].set_ylabel("SSS, mitigation", fontsize=8)
+        for ax in (axes[0], axes[1], axes[3]):
+            ax.legend(fontsize=7, loc="upper right")
+        axes[-1].set_xlabel("hole depth [m]")
+        fig.tight_layout()
+        figs.append(("Automated driller", _png(fig)))
+
     # broomstick on the definitive survey, with the simulated hookloads
     from drillsim.trajectory import minimum_curvature
 
