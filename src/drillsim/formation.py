@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from drillsim._validate import as_scalar
 
-__all__ = ["Formation"]
+__all__ = ["Formation", "formation_at"]
 
 
 @dataclass(frozen=True)
@@ -68,3 +68,22 @@ class Formation:
         as_scalar(f"{label}.aggressiveness", self.aggressiveness, lo=0.0, lo_open=True, hi=5.0)
         as_scalar(f"{label}.abrasiveness", self.abrasiveness, lo=0.0, hi=10.0)
         as_scalar(f"{label}.walk_rate", self.walk_rate, lo=-5.0, hi=5.0, unit="deg/30m")
+
+
+def formation_at(formations, tvd: float):
+    """The formation at a true vertical depth [m]: the deepest whose ``top_tvd`` is above it.
+
+    ``formations`` are listed from the top down (any objects with a ``top_tvd`` [m]); above the
+    first top the first formation is returned.
+
+    Examples
+    --------
+    >>> rocks = [Formation("shale", 0.0, 20e6, 22.0), Formation("sand", 1500.0, 40e6, 32.0)]
+    >>> formation_at(rocks, 1499.9).name, formation_at(rocks, 1500.0).name
+    ('shale', 'sand')
+    """
+    current = formations[0]
+    for f in formations:
+        if f.top_tvd <= tvd:
+            current = f
+    return current

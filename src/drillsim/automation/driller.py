@@ -28,7 +28,9 @@ from drillsim.automation.window import OperatingWindow, predicted_rpm_floor
 from drillsim.diagnosis import DysfunctionClassifier
 from drillsim.drillstring import axial_stiffness
 from drillsim.engine.driller import RoadmapDriller
+from drillsim.engine.equipment import TopDrive
 from drillsim.engine.simulator import Measurements, Setpoints
+from drillsim.formation import formation_at
 from drillsim.indicators import mechanical_specific_energy
 from drillsim.mechanics.string_loads import StringModel
 from drillsim.scenario import Scenario, load_scenario
@@ -89,6 +91,8 @@ class AutoDriller:
         self._string = well.string
         self._wellbore = well.wellbore
         self._motor = sc.drill_string.bha.type == "bent_motor"
+        td = sc.rig.top_drive
+        self._top_drive = TopDrive(td.max_rpm, td.max_torque, td.base_rpm, td.inertia)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
@@ -118,6 +122,8 @@ class AutoDriller:
         self.events: list = []
         self._t_prev = None
         self._formation = None
+        self._last_verdict = "normal"
+        self._last_alarm = None
         self._tvd_md = -math.inf
         self._entered = None
         self._esc_running = False
@@ -158,13 +164,6 @@ class AutoDriller:
         }
 
     # -- the rig's knowledge -------------------------------------------------------------------
-    def _formation_at(self, tvd: float):
-        current = self.prognosis[0]
-        for f in self.prognosis:
-            if f.top_tvd <= tvd:
-                current = f
-        return current
-
     def _stiffness(self, md: float) -> float:
         key = int(md // 10.0)
         if self._k_ax[0] != key:
@@ -286,7 +285,7 @@ class AutoDriller:
         if self._formation is None or m.hole_depth - self._tvd_md >= 0.2:
             self._tvd_md = m.hole_depth
             tvd = float(self.steer.project_to_bit(m)[0][2])
-            formation = self._formation_at(tvd)
+            formation = formation_at(self.prognosis, tvd)
             if self._formation is None:
                 self._enter_formation(formation, m, road)
             elif formation.name != self._formation.name:
@@ -387,7 +386,7 @@ class AutoDriller:
         block = None
         if m.rig_state in (1, 2, 3) and on_bottom:
             torque_sp = sc.rig.top_drive.max_torque
-            torque_sp = 0.9 * min(torque_sp, self._td_limit(rpm_cmd))
+            torque_sp = 0.9 * min(torque_sp, self._top_drive.torque_limit(rpm_cmd))
             if road.torque_max is not None:
                 torque_sp = min(torque_sp, road.torque_max)
             dp_sp = road.dp_max
@@ -517,11 +516,6 @@ class AutoDriller:
         bha = self.scenario.drill_string.bha
         return 60.0 * bha.rev_per_volume * min(m.flow_in, bha.max_flow)
 
-    def _td_limit(self, rpm: float) -> float:
-        td = self.scenario.rig.top_drive
-        r = max(abs(rpm), 1e-9)
-        return td.max_torque if r <= td.base_rpm else td.max_torque * td.base_rpm / r
-
     # -- detection and mitigation --------------------------------------------------------------
     def _detect(self, m, road, tob, bit_rpm, dp, settled) -> None:
         c = self.config
@@ -604,8 +598,8 @@ class AutoDriller:
                         self.classifier.reset()  # the new rock is the new baseline
                 else:
                     # detected and alarmed, not acted on
-                    key = (name, int(t // 600.0))
-                    if key != getattr(self, "_last_alarm", None):
+                    key = (name, int(t // 600.0))  # one alarm per kind per 10 min
+                    if key != self._last_alarm:
                         self.events.append(
                             (t, "alarm", f"severity 2: {name} detected (mitigation off)")
                         )
@@ -651,8 +645,6 @@ class AutoDriller:
                 )
             if kind != "stick_slip":
                 self.classifier.reset()
-
-    _last_verdict = "normal"
 
     def _abrupt(self) -> bool:
         """Was MSE still at the classifier's baseline 8 to 20 m behind the bit?"""

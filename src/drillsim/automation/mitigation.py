@@ -37,7 +37,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["KINDS", "Action", "MitigationManager", "Protocol", "default_protocols"]
+__all__ = [
+    "KINDS",
+    "Action",
+    "MitigationManager",
+    "Protocol",
+    "StickSlipMonitor",
+    "default_protocols",
+]
 
 #: Codes of the ``mitigation`` channel.
 KINDS = {0: "none", 1: "stick_slip", 2: "buckling", 3: "mse", 4: "motor_stall"}

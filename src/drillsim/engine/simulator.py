@@ -35,6 +35,7 @@ from drillsim.dynamics.laws import ConstantSpeed, SoftTorque
 from drillsim.dynamics.string_model import MUD_DAMPING, TorsionalModel
 from drillsim.engine.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.engine.sensors import Sensor
+from drillsim.formation import formation_at
 from drillsim.hydraulics import BinghamPlastic, CirculatingSystem, total_flow_area
 from drillsim.mechanics.sheaves import deadline_hookload
 from drillsim.mechanics.string_loads import StringModel
@@ -329,7 +330,7 @@ class Simulator:
             drive_pressure_drop=drive,
         )
         self.tvd_bit = float(sv.tvd[-1])
-        self.formation = self._formation_at(self.tvd_bit)
+        self.formation = formation_at(self.scenario.formations, self.tvd_bit)
         self.torsion = lumped_model(self.string, depth, 12)
         self.axial_stiffness = axial_stiffness(self.string, depth)
 
@@ -354,13 +355,6 @@ class Simulator:
     def motor_dp_fn(self, q):
         """Motor pressure drop [Pa]: no-load loss (8 % of rated) plus the load's."""
         return 0.08 * self.motor.max_dp * (q / self.motor.max_flow) ** 2 + self.motor_dp
-
-    def _formation_at(self, tvd):
-        current = self.scenario.formations[0]
-        for f in self.scenario.formations:
-            if f.top_tvd <= tvd:
-                current = f
-        return current
 
     def _severity(self, wob, rpm, soft=False):
         """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid).

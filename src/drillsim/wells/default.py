@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from drillsim.drillstring import Component, DrillString
-from drillsim.formation import Formation
+from drillsim.formation import Formation, formation_at
 from drillsim.trajectory import Target, TieIn, WellPlan, plan_trajectory
 from drillsim.units import parse_quantity as q
 from drillsim.wellbore import HoleSection, Wellbore
@@ -58,11 +58,7 @@ class BuiltinWell:
 
     def formation_at(self, tvd: float) -> Formation:
         """The formation at a true vertical depth [m]."""
-        current = self.formations[0]
-        for f in self.formations:
-            if f.top_tvd <= tvd:
-                current = f
-        return current
+        return formation_at(self.formations, tvd)
 
 
 def build_well(scenario) -> BuiltinWell:
