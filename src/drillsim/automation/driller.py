@@ -385,8 +385,8 @@ class AutoDriller:
         # the autodriller
         block = None
         if m.rig_state in (1, 2, 3) and on_bottom:
-            torque_sp = sc.rig.top_drive.max_torque
-            torque_sp = 0.9 * min(torque_sp, self._top_drive.torque_limit(rpm_cmd))
+            # 90 % of the drive's continuous torque at this speed (its torque-speed envelope)
+            torque_sp = 0.9 * self._top_drive.torque_limit(rpm_cmd)
             if road.torque_max is not None:
                 torque_sp = min(torque_sp, road.torque_max)
             dp_sp = road.dp_max
