@@ -47,7 +47,9 @@ def main():
     rows = [
         ("default", "auto", run("default", "auto")),
         ("default", "roadmap", run("default", "roadmap")),
-        ("twice as long", "auto", run("long", "auto")),
+        # the roadmap driller: on the long well the string's torque reaches the default
+        # rig's 60 kN.m top drive, which the automated driller will not exceed
+        ("twice as long", "roadmap", run("long", "roadmap")),
     ]
     print("simulator, every model active, 1 s physics step, 1 Hz log")
     for name, driller, r in rows:
@@ -60,7 +62,7 @@ def main():
     print(
         f"SUMMARY real-time factor {rows[0][2]['realtime_factor']:.0f}x with the automated "
         f"driller, {rows[1][2]['realtime_factor']:.0f}x with the roadmap's (goal >= 1,000x); "
-        f"peak RSS {rows[0][2]['peak_rss_mb']:.0f} MB vs {rows[2][2]['peak_rss_mb']:.0f} MB "
+        f"peak RSS {rows[1][2]['peak_rss_mb']:.0f} MB vs {rows[2][2]['peak_rss_mb']:.0f} MB "
         "for twice the well"
     )
 

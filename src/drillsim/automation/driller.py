@@ -140,6 +140,8 @@ class AutoDriller:
         self._fixed = None
         self._torque_drilling = None
         self._starved = 0
+        self._starve_cap = math.inf
+        self._torque_alarm = -math.inf
         self._k_ax = (None, None)
         self._floor_key = None
         self._mu = None
@@ -385,8 +387,8 @@ class AutoDriller:
         # the autodriller
         block = None
         if m.rig_state in (1, 2, 3) and on_bottom:
-            # 90 % of the drive's continuous torque at this speed (its torque-speed envelope)
-            torque_sp = 0.9 * self._top_drive.torque_limit(rpm_cmd)
+            # 95 % of the drive's continuous torque at this speed (its torque-speed envelope)
+            torque_sp = 0.95 * self._top_drive.torque_limit(rpm_cmd)
             if road.torque_max is not None:
                 torque_sp = min(torque_sp, road.torque_max)
             dp_sp = road.dp_max
@@ -476,8 +478,10 @@ class AutoDriller:
 
         With the drilling torque ``T`` read now (smoothed over a minute), the highest RPM
         whose continuous torque still leaves 15 % of margin is ``0.85 T_max N_base / T``. If
-        the torque limiter nevertheless holds the block with almost no WOB -- the string's own
-        torque at this RPM takes all the drive has -- the cap comes down 10 % a minute.
+        the torque limiter nevertheless holds the block with almost no WOB for a minute -- the
+        string's own torque at this RPM takes all the drive has -- the RPM comes down 10 %
+        while it is above the drive's base speed (below it the rating does not grow), and a
+        critical alarm says so when lowering RPM can no longer help.
         """
         if m.rig_state != 1 or m.surface_rpm <= 1.0:
             return
@@ -495,19 +499,28 @@ class AutoDriller:
         )
         self._starved = self._starved + 1 if starved else 0
         if self._starved >= 60:
-            self._rpm_cap = 0.9 * m.surface_rpm
             self._starved = 0
-            self.events.append(
-                (
-                    m.time,
-                    "limit",
-                    f"torque limit at {m.surface_rpm:.0f} rpm: RPM capped at {self._rpm_cap:.0f}",
+            if m.surface_rpm > 1.05 * td.base_rpm:
+                self._starve_cap = 0.9 * m.surface_rpm
+                self.events.append(
+                    (
+                        m.time,
+                        "limit",
+                        f"torque limit at {m.surface_rpm:.0f} rpm: RPM capped at "
+                        f"{self._starve_cap:.0f}",
+                    )
                 )
-            )
-        elif not math.isinf(self._rpm_cap):
-            self._rpm_cap = min(max(self._rpm_cap, cap), td.max_rpm)
-        if math.isinf(self._rpm_cap) or cap < self._rpm_cap:
-            self._rpm_cap = min(cap, td.max_rpm)
+            elif m.time - self._torque_alarm >= 600.0:
+                self._torque_alarm = m.time
+                self.events.append(
+                    (
+                        m.time,
+                        "alarm",
+                        f"severity 3: the string takes {self._torque_drilling / 1e3:.1f} kN.m "
+                        "of the top drive's rating off bottom; no WOB can be applied",
+                    )
+                )
+        self._rpm_cap = min(cap, self._starve_cap, td.max_rpm)
 
     def _motor_rpm(self, m: Measurements) -> float:
         """The motor's no-load speed at the flow read [rev/min] (0 without a motor)."""
@@ -682,6 +695,7 @@ class AutoDriller:
         self.plc.soft_torque = False
         self._entered = m.time
         self._rpm_cap = math.inf
+        self._starve_cap = math.inf
         self._wob_ceiling = math.inf
         self._fixed = None
         self._torque_drilling = None
