@@ -118,6 +118,11 @@ class DysfunctionClassifier:
         self._last = Diagnosis("normal", "normal", {})
 
     @property
+    def last(self) -> Diagnosis:
+        """The latest diagnosis, with its evidence."""
+        return self._last
+
+    @property
     def label(self) -> str:
         """The current (dwell-confirmed) class."""
         return self._label

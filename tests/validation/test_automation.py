@@ -96,7 +96,9 @@ def test_stick_slip_without_mitigation_is_only_alarmed():
     assert "mitigation" not in kinds(events)
     assert any(e[1] == "alarm" and "mitigation off" in e[2] for e in events)
     rotating = log["state"] == 1
-    assert np.mean(log["sss"][rotating] > 0.5) > 0.8  # it goes on in stick-slip
+    # it goes on in stick-slip: the pair sits deep in the region (SSS about 1.5 at it), so nearly
+    # all rotating time stays above the 0.5 threshold; 0.8 allows for the first build-up
+    assert np.mean(log["sss"][rotating] > 0.5) > 0.8
 
 
 def test_buckling_limit_approached_then_wob_reduced():

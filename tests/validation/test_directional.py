@@ -64,6 +64,7 @@ def test_automated_driller_beats_the_roadmap_pair_safely(drilled):
     auto = drilled("default", "auto")
     fixed = drilled("default", "roadmap", "pursuit")  # the roadmap's nominal pairs
     # faster on bottom: the optimiser searches the roadmap's limits around the nominal pairs
+    # (measured 73.4 m/h against about 58 m/h, ~1.27x; 1.1x leaves room for a retuned scenario)
     assert auto["average_rop_m_per_h"] > 1.1 * fixed["average_rop_m_per_h"]
     assert auto["limit_violations"] == 0
     # the nominal pairs sit in the stick-slip region of the upper claystone (~20 % of the

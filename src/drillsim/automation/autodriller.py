@@ -179,7 +179,7 @@ class Autodriller:
         if dp is not None:
             dp = self._filter("dp", dp, dt)
         if wob > 0.2 * wob_setpoint and rop > 0:
-            c = rop / wob
+            c = rop / wob  # low-passed over 60 s: slower than the loop, faster than the rock
             self.drillability = (
                 c
                 if self.drillability is None

@@ -122,6 +122,7 @@ class AutoDriller:
         self.events: list = []
         self._t_prev = None
         self._formation = None
+        self._mu_n = 0
         self._last_verdict = "normal"
         self._last_alarm = None
         self._tvd_md = -math.inf
@@ -226,7 +227,7 @@ class AutoDriller:
         if not (0.05 < mu < 2.5):
             return
         self._mu = mu if self._mu is None else self._mu + 0.02 * (mu - self._mu)
-        self._mu_n = getattr(self, "_mu_n", 0) + 1
+        self._mu_n += 1
         if self._mu_n < 60:
             return  # a minute of readings before the first prediction
         key = (self._formation.name, int(m.hole_depth // 150.0))
@@ -590,13 +591,13 @@ class AutoDriller:
                 name, evidence = "stick_slip", {"sss": sss, "surface_rpm": m.surface_rpm}
             elif verdict in ("wear_or_balling", "vibration"):
                 name = verdict
-                evidence = {"verdict": verdict, **self.classifier._last.evidence}
+                evidence = {"verdict": verdict, **self.classifier.last.evidence}
             elif (
                 verdict in ("formation_harder", "formation_softer")
                 and self._last_verdict == "normal"
             ):
                 name = "formation_change"
-                evidence = {"verdict": verdict, **self.classifier._last.evidence}
+                evidence = {"verdict": verdict, **self.classifier.last.evidence}
             self._last_verdict = verdict
             if name is not None:
                 if self.mitigation_on:
@@ -661,7 +662,7 @@ class AutoDriller:
 
     def _abrupt(self) -> bool:
         """Was MSE still at the classifier's baseline 8 to 20 m behind the bit?"""
-        ev = self.classifier._last.evidence
+        ev = self.classifier.last.evidence
         if not self._mse_hist or "mse_base" not in ev:
             return False
         md = self._mse_hist[-1][0]

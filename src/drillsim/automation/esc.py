@@ -161,6 +161,7 @@ class ExtremumSeeker:
         if self._jref is None:
             self._jref = max(abs(j), 1e-12)
         self._eta += min(self.omega_h * dt, 1.0) * (j - self._eta)
+        # J_ref: |J| low-passed over 600 s, slower than every perturbation period it scales
         self._jref += min(dt / 600.0, 1.0) * (max(abs(j), 1e-12) - self._jref)
         j_hp = j - self._eta
         demod = j_hp * np.sin(self.omega * self.t - self.phase)

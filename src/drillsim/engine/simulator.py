@@ -102,8 +102,9 @@ class Setpoints:
     block_speed : float or None
         Lowering speed of the block [m/s], >= 0, for a controller that drives the drawworks
         itself (an autodriller): the WOB then follows from the string's axial compliance,
-        ``dWOB/dt = K_ax (v_block - ROP)``, and ``wob`` is ignored. ``None`` (default): the
-        rig's own WOB control delivers ``wob`` with the string's drill-off lag.
+        ``dWOB/dt = K_ax (v_block - ROP)``; ``wob`` and ``rop_max`` are then ignored (the
+        controller's own limiters hold them). ``None`` (default): the rig's own WOB control
+        delivers ``wob`` with the string's drill-off lag, and ROP is clipped at ``rop_max``.
     soft_torque : bool
         Switch the top drive's soft-torque stick-slip mitigation on
         (:class:`drillsim.dynamics.SoftTorque`, impedance-matched to the drill pipe).
