@@ -1047,6 +1047,121 @@ def run(
         summary_json.write_text(json.dumps(summ, indent=2))
 
 
+_LOOPBACK = ("127.0.0.1", "localhost", "::1")
+
+
+@app.command()
+def serve(
+    scenario: str = typer.Argument("default", help="A built-in scenario or a scenario file."),
+    host: str = typer.Option("127.0.0.1", help="Address to bind (loopback by default)."),
+    port: int = typer.Option(8000, min=0, max=65535, help="Port to listen on."),
+    realtime: float = typer.Option(
+        60.0,
+        "--realtime",
+        min=0.1,
+        max=1e6,
+        help="Start at X times the wall clock (changeable from the page; 0 there = max).",
+    ),
+    max_speed: bool = typer.Option(False, "--max-speed", help="Start as fast as it goes."),
+    driller: str = typer.Option(None, "--driller", help="auto or roadmap (the scenario's)."),
+    steering: str = typer.Option("auto", help="auto, pursuit, pi or areas."),
+    mitigation: bool = typer.Option(
+        None, "--mitigation/--no-mitigation", help="Mitigation protocols (auto driller)."
+    ),
+    store: Path = _STORE,
+    token: str = typer.Option(
+        None, "--token", help="The write token (default: a new one, printed at start)."
+    ),
+    replay: int = typer.Option(
+        None, "--replay", metavar="RUN", help="Play stored run RUN back, read-only."
+    ),
+    paused: bool = typer.Option(False, "--paused", help="Start paused."),
+) -> None:
+    """The rig display in a web browser: the run drilling live (recorded in the store as
+    `drillsim run` records it) or a stored run played back."""
+    import secrets
+
+    try:
+        import uvicorn
+
+        from drillsim.display.app import MAX_MESSAGE, create_app
+        from drillsim.display.session import LiveSession, ReplaySession
+    except ImportError as exc:
+        console.print(
+            f"[red]the display needs its extra: pip install 'drillsim[display]' ({exc.name})"
+        )
+        raise typer.Exit(2) from None
+    if host not in _LOOPBACK and not token:
+        raise typer.BadParameter(
+            f"{host!r} is not a loopback address: give the write token with --token so that "
+            "only the driller can change the run",
+            param_hint="--host",
+        )
+    if token is not None and len(token) < 8:
+        raise typer.BadParameter("at least 8 characters", param_hint="--token")
+    if replay is not None:
+        try:
+            session = ReplaySession(store, replay)
+        except (ValueError, FileNotFoundError) as exc:
+            raise typer.BadParameter(str(exc), param_hint="--replay") from None
+        write_token = None
+    else:
+        from drillsim.runner import make_runner
+
+        if steering not in ("auto", "pursuit", "pi", "areas"):
+            raise typer.BadParameter(
+                f"{steering!r}; use auto, pursuit, pi or areas", param_hint="--steering"
+            )
+        if driller is not None and driller not in ("auto", "roadmap"):
+            raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
+        sc = _load_or_exit(scenario)
+        _well_or_exit(sc)
+        runner = make_runner(
+            sc if scenario != sc.name else scenario,
+            store,
+            steering=steering,
+            driller=driller,
+            mitigation=mitigation,
+        )
+        session = LiveSession(runner, speed=None if max_speed else realtime)
+        session.paused = paused
+        write_token = token or secrets.token_urlsafe(16)
+    import socket
+
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host, port))  # before the run starts: a busy port records nothing
+    except OSError as exc:
+        sock.close()
+        console.print(f"[red]cannot listen on {host}:{port}: {exc.strerror}; try --port")
+        raise typer.Exit(2) from None
+    port = sock.getsockname()[1]
+    app_ = create_app(session, write_token)
+    config = uvicorn.Config(
+        app_, host=host, port=port, log_level="warning", ws_max_size=16 * MAX_MESSAGE
+    )
+    server = uvicorn.Server(config)
+    shown = f"[{host}]" if ":" in host else host
+    url = f"http://{shown}:{port}/"
+    if replay is not None:
+        console.print(f"replaying run {replay} of {store} (read-only): {url}")
+    else:
+        session.start()
+        session.wait_started()
+        console.print(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
+        console.print(f"viewers:  {url}")
+        console.print(f"driller:  {url}?token={write_token}")
+        console.print(f"write token: {write_token}")
+    try:
+        server.run(sockets=[sock])
+    finally:
+        if replay is None:
+            session.close()
+            console.print(f"run {session.run_id}: {session.state}")
+
+
 @app.command()
 def runs(
     store: Path = _STORE,

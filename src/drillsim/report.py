@@ -373,6 +373,8 @@ def write_report(store, run_id: int, path) -> Path:
         for r in surv.itertuples(index=False)
     ]
     events = [(f"{t / 3600:.2f}", k, m) for t, k, m in store.events(run_id)]
+    # what the driller changed on the rig display (time, MD, what, old -> new)
+    operator = [(t, m) for t, k, m in events if k == "operator"]
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'>",
         f"<title>drillsim end-of-well report: run {run_id} ({html.escape(sc.name)})</title>",
@@ -389,6 +391,10 @@ def write_report(store, run_id: int, path) -> Path:
     for title, src in figs:
         parts += [f"<h2>{title}</h2>", f"<img src='{src}' alt='{title}'>"]
     parts += [
+        "<h2>Operator changes</h2>",
+        _table(operator, ("time [h]", "change (at MD)"))
+        if operator
+        else "<p>None: the automation drilled within the limits it started with.</p>",
         "<h2>Definitive survey</h2>",
         _table(survey_rows, tuple(surv.columns)),
         "<h2>Events</h2>",

@@ -46,7 +46,7 @@ from drillsim.interface import (
 from drillsim.scenario import Scenario, assemble, load_scenario, scenario_yaml
 from drillsim.store import RunStore
 
-__all__ = ["Frame", "RunResult", "Runner", "run_scenario"]
+__all__ = ["Frame", "RunResult", "Runner", "make_runner", "run_scenario"]
 
 _CLIP_BITS = {"rpm": 1, "wob": 2, "flow": 4, "rop": 8, "torque": 16}
 #: Setpoint limits :meth:`Runner.set_limits` takes, and the setpoint field each clips.
@@ -90,6 +90,9 @@ class Frame:
         The controller's own channels (:data:`drillsim.interface.CONTROLLER_CHANNELS`).
     logged : bool
         This step was written to the 1 Hz log.
+    row : tuple or None
+        The values written to the log, in the order of :data:`drillsim.interface.CHANNELS`
+        (SI), when ``logged``.
     """
 
     step: int
@@ -98,6 +101,7 @@ class Frame:
     truth: dict
     status: dict = field(default_factory=dict)
     logged: bool = False
+    row: tuple | None = None
 
 
 def log_row(m: Measurements, truth: dict, bit_diameter: float, status: dict) -> tuple:
@@ -194,6 +198,7 @@ class Runner:
         self._text = scenario_text if scenario_text is not None else _dump_yaml(sc)
         self._store_dir = Path(store_dir)
         self._observers: list[Callable[[Frame], None]] = []
+        self._event_observers: list[Callable[[float, str, str], None]] = []
         self._override: dict = {}
         self._limits: dict = {}
         self.store: RunStore | None = None
@@ -206,12 +211,49 @@ class Runner:
         """Call ``callback(frame)`` after every step."""
         self._observers.append(callback)
 
+    def observe_events(self, callback: Callable[[float, str, str], None]) -> None:
+        """Call ``callback(time, kind, message)`` for every event recorded."""
+        self._event_observers.append(callback)
+
+    def record_event(self, t: float, kind: str, message: str) -> None:
+        """Write an event (time [s], kind, message) in the store and tell the event observers
+        (the plant's and the controller's events come through here; so do an operator's)."""
+        self.writer.event(t, kind, message)
+        self._n_events += 1
+        for observe in self._event_observers:
+            observe(t, kind, message)
+
+    def edit_roadmap(self, md: float | None = None, **changes):
+        """Change the roadmap step in force at ``md`` [m] (the hole depth if None): its
+        parameters and technical limits (``wob``, ``rpm``, ``flow_rate``, ``wob_min`` ...
+        ``dp_max``; SI numbers or strings with a unit), validated by the scenario schema's
+        rules. The plant and the controller share the scenario, so both drill to the edited
+        step from the next step on. Returns ``(old, new)``; raises pydantic's
+        ``ValidationError`` and changes nothing for a bad value."""
+        from drillsim.scenario.schema import RoadmapStep
+
+        if "from_md" in changes:
+            raise ValueError("from_md cannot be edited: the step in force at the depth is")
+        sc = self.scenario
+        md = self.simulator.hole_depth if md is None else float(md)
+        old = sc.roadmap_at(md)
+        new = RoadmapStep.model_validate({**old.model_dump(), **changes})
+        # the one change a validated scenario takes in place: the operator's edit of its
+        # roadmap (a list), so everyone holding the scenario sees it
+        sc.roadmap[next(i for i, r in enumerate(sc.roadmap) if r is old)] = new
+        return old, new
+
     def override(self, **fields) -> None:
         """Replace these fields of the controller's setpoints from the next step on
         (``override()`` with no fields clears them). Values are checked like any setpoint."""
         if fields:
             Setpoints().replace(**fields)  # a bad name or value fails here, not mid-run
         self._override = dict(fields)
+
+    @property
+    def limits(self) -> dict:
+        """The setpoint limits set by :meth:`set_limits` (SI)."""
+        return dict(self._limits)
 
     def set_limits(self, **limits) -> None:
         """Clip the setpoints from the next step on: ``wob_max`` [N], ``rpm_max`` [rev/min],
@@ -285,28 +327,27 @@ class Runner:
         for st in m.surveys:
             writer.survey(m.time, *st)
         while self._n_sim_events < len(sim.events):
-            t_e, kind_e, msg = sim.events[self._n_sim_events]
-            writer.event(t_e, kind_e, msg)
+            self.record_event(*sim.events[self._n_sim_events])
             self._n_sim_events += 1
-            self._n_events += 1
         ctl_events = getattr(ctl, "events", None)
         if ctl_events:
             for t_e, kind_e, msg in ctl_events:
-                writer.event(t_e, kind_e, msg)
-                self._n_events += 1
+                self.record_event(t_e, kind_e, msg)
             ctl_events.clear()
         k = self._k
         logged = k % self._log_every == 0
+        row = None
         if logged:
             self._status = getattr(ctl, "status", self._status)
-            writer.sample(m.time, log_row(m, truth, self.scenario.bit.diameter, self._status))
+            row = log_row(m, truth, self.scenario.bit.diameter, self._status)
+            writer.sample(m.time, row)
         self._k = k = k + 1
         if self._results is not None and k % _OPTIMISER_EVERY == 0:
             writer.optimiser(self._results())  # committed with the log: kept if the run dies
         if self.progress is not None and k % _PROGRESS_EVERY == 0:
             self.progress(sim, m)
         self.measurements = m
-        frame = Frame(k, sp, m, truth, dict(self._status), logged)
+        frame = Frame(k, sp, m, truth, dict(self._status), logged, row)
         for observe in self._observers:
             observe(frame)
         if self.realtime:
@@ -402,7 +443,34 @@ def run_scenario(
     mitigation: bool | None = None,
     warm_start: int | None = None,
 ) -> RunResult:
-    """Drill a scenario to TD with a controller.
+    """Drill a scenario to TD with a controller (:func:`make_runner`, then
+    :meth:`Runner.run`); the parameters are :func:`make_runner`'s."""
+    return make_runner(
+        scenario,
+        store_dir,
+        controller=controller,
+        realtime=realtime,
+        progress=progress,
+        steering=steering,
+        driller=driller,
+        mitigation=mitigation,
+        warm_start=warm_start,
+    ).run()
+
+
+def make_runner(
+    scenario,
+    store_dir="drillsim-runs",
+    *,
+    controller=None,
+    realtime=None,
+    progress=None,
+    steering: str = "auto",
+    driller: str | None = None,
+    mitigation: bool | None = None,
+    warm_start: int | None = None,
+) -> Runner:
+    """A :class:`Runner` for a scenario with a built-in driller (or ``controller``), not started.
 
     Parameters
     ----------
@@ -473,7 +541,7 @@ def run_scenario(
         scenario_text=text,
         well=well,
     )
-    return runner.run()
+    return runner
 
 
 def _reset(controller, first: Measurements) -> None:

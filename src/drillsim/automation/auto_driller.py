@@ -27,7 +27,7 @@ from drillsim.automation.block_control import BlockController, RateLimiter, TopD
 from drillsim.automation.detection import DysfunctionDetector
 from drillsim.automation.esc import ExtremumSeeker
 from drillsim.automation.mitigation import MitigationManager
-from drillsim.automation.roadmap import DEFAULT_ROP_MAX
+from drillsim.automation.roadmap import DEFAULT_ROP_MAX, _Limited
 from drillsim.automation.steering import DirectionalDriller
 from drillsim.automation.window import OperatingWindow, predicted_rpm_floor
 from drillsim.drillstring import axial_stiffness
@@ -170,7 +170,27 @@ class AutoDriller:
         self._motor = well.motor is not None
         td = sc.rig.top_drive
         self._top_drive = TopDrive(td.max_rpm, td.max_torque, td.base_rpm, td.inertia)
+        self._road = _Limited(sc)
         self.reset()
+
+    @property
+    def limits(self):
+        """The driller's limits in force (:meth:`set_limits`), a
+        :class:`~drillsim.scenario.schema.DrillerLimits`."""
+        return self._road.limits
+
+    def set_limits(self, **limits):
+        """Set the driller's limits -- ``wob_max`` [N], ``rpm_max`` [rev/min], ``rop_max``
+        [m/s], ``torque_max`` [N.m], ``dp_max`` [Pa], or strings with a unit -- over the
+        roadmap's, from the next step on: the optimiser's window, the nominal pair and the
+        limiters' setpoints obey them. Returns the limits now; raises pydantic's
+        ``ValidationError`` (naming the field, the value and its range) and changes nothing
+        for a bad one. None lifts a limit."""
+        return self._road.set(**limits)
+
+    def roadmap_at(self, md: float):
+        """The roadmap step at ``md`` [m] under the driller's limits."""
+        return self._road.at(md)
 
     # -- state ---------------------------------------------------------------------------------
     def reset(self, first: Measurements | None = None) -> None:
@@ -209,6 +229,14 @@ class AutoDriller:
         self._best: dict[str, dict] = {}
         self._started = None
         self.external = None  # an outside policy's (wob, rpm, flow) (command())
+        self.readings = None  # the last step's interpreted readings (_Readings)
+        #: The block controller's limiter setpoints of the last step (SI; None: no limiter)
+        self.adr_setpoints: dict = {
+            "wob": None,
+            "rop": None,
+            "torque": None,
+            "differential_pressure": None,
+        }
         self.status = {
             "wob_setpoint": 0.0,
             "rpm_setpoint": 0.0,
@@ -248,6 +276,43 @@ class AutoDriller:
     def classifier(self):
         """The MSE/DS/DOC classifier of the detector."""
         return self.detector.classifier
+
+    def operating_view(self, m: Measurements) -> dict:
+        """The WOB x RPM window as the optimiser sees it now, for a display (SI).
+
+        ``box`` (WOB low, high [N], RPM low, high [rev/min]); ``buckling_wob`` and
+        ``buckling_alarm_wob`` [N]; ``torque_envelope``: ``[rpm, wob]`` pairs where the surface
+        torque reaches the torque limiter's setpoint, by the torque per WOB read now (empty
+        off bottom); ``learned_stick_slip``: the ``[wob, rpm]`` where stick-slip was found;
+        ``point``: the setpoints; the objective, whether the optimiser is on, the formation
+        and the best pair found per formation.
+        """
+        win = self.window
+        status = self.status
+        t_off = self._refs.torque_off or 0.0
+        envelope = []
+        if m.wob > 1e3 and m.surface_rpm > 1.0 and m.surface_torque > t_off:
+            per_wob = (m.surface_torque - t_off) / m.wob
+            road = self.roadmap_at(m.hole_depth)
+            for n in np.linspace(max(win.rpm_lo - 20.0, 1.0), win.rpm_hi + 20.0, 13):
+                t_lim = _TORQUE_SHARE * self._top_drive.torque_limit(float(n))
+                if road.torque_max is not None:
+                    t_lim = min(t_lim, road.torque_max)
+                envelope.append([float(n), max((t_lim - t_off) / per_wob, 0.0)])
+        formation = self.formation
+        return {
+            "box": [win.wob_lo, win.wob_hi, win.rpm_lo, win.rpm_hi],
+            "buckling_wob": self._limits.max_wob,
+            "buckling_alarm_wob": self.config.buckling_margin * self._limits.max_wob,
+            "torque_envelope": envelope,
+            "learned_stick_slip": [list(p) for p in win.learned],
+            "point": [status["wob_setpoint"], status["rpm_setpoint"]],
+            "objective": status["esc_objective"],
+            "objective_kind": self.config.objective,
+            "on": self.optimise,
+            "formation": formation.name if formation is not None else None,
+            "best": self.optimiser_results(),
+        }
 
     # -- the rig's knowledge -------------------------------------------------------------------
     def _stiffness(self, md: float) -> float:
@@ -375,11 +440,12 @@ class AutoDriller:
         new_survey = bool(m.surveys)
         toolface, ratio = self.directional.command(m)  # steering, surveys, re-planning
         self._pull_events(self.directional.events)
-        road = sc.roadmap_at(m.hole_depth)
+        road = self._road.at(m.hole_depth)
         if new_survey or self._started is None:
             self._update_buckling(m)
         self._follow_formation(m, road)
         r = self._read(m)
+        self.readings = r
         self._torque_envelope(m)
         box = self._box(road)
         self.window.set_box(*box)
@@ -584,6 +650,12 @@ class AutoDriller:
             dp_sp = min(_SLIDE_DP_SHARE * dp_sp, per_mu * _MU_LOW * wob_limit)
             wob_reading = None
         rotating = m.surface_rpm > 1.0
+        self.adr_setpoints = {
+            "wob": None if wob_reading is None else max(wob_cmd, 1.0),
+            "rop": road.rop_max,
+            "torque": torque_sp if rotating else None,
+            "differential_pressure": dp_sp,
+        }
         block = self.block.step(
             dt,
             self._stiffness(m.hole_depth),

@@ -425,6 +425,18 @@ class RoadmapStep(_Model):
         return self
 
 
+class DrillerLimits(_Model):
+    """The driller's limits on the automation, at every depth, over the roadmap's (seed 7:
+    "the driller sets the limits the autodriller and the optimiser work inside"). Each is
+    the lower of it and the roadmap's own; None leaves the roadmap's."""
+
+    wob_max: Force | None = Field(None, gt=0.0, le=2.0e6)
+    rpm_max: RotarySpeed | None = Field(None, gt=0.0, le=400.0)
+    rop_max: Rop | None = Field(None, gt=0.0, le=0.5)
+    torque_max: Torque | None = Field(None, gt=0.0, le=2.0e5)
+    dp_max: Pressure | None = Field(None, gt=0.0, le=5.0e7)
+
+
 class AutomationSpec(_Model):
     """Autodriller, optimiser and mitigation settings (seed 7; docs/automation.md)."""
 
