@@ -102,7 +102,11 @@ function drawHeader(f) {
   $("rigstate").textContent = r.rig_state_name.replaceAll("_", " ");
   const h = f.t / 3600;
   $("simtime").textContent = `t ${h.toFixed(2)} h` + (r.speed ? ` · ${r.speed}x` : " · max");
-  if (S.meta.mode === "live" && document.activeElement !== $("speed")) $("speed").value = r.speed ? String(r.speed) : "max";
+  if (S.meta.mode === "live" && document.activeElement !== $("speed")) {
+    const want = r.speed ? String(r.speed) : "max";
+    if (![...$("speed").options].some((o) => o.value === want)) $("speed").add(new Option(`${want}x`, want));
+    $("speed").value = want;
+  }
   if (r.mitigation !== null && document.activeElement !== $("mitigation")) $("mitigation").checked = r.mitigation;
   if (r.optimiser !== null && document.activeElement !== $("optimiser")) $("optimiser").checked = r.optimiser;
   if (S.meta.mode === "replay" && document.activeElement !== $("seek")) $("seek").value = Math.floor(f.t);
@@ -233,8 +237,9 @@ function drawOptimisation(f) {
   }
   const cw = (v) => conv("wob", v);
   const [wl, wh, rl, rh] = o.box;
-  const wobMax = Math.max(wh, o.buckling_wob || 0) * 1.15;
-  const xr = [Math.max(rl - 30, 0), rh + 30], yr = [0, cw(Math.min(wobMax, (wh || 1) * 2.2))];
+  // up to the buckling WOB (the hard limit) when it is within three boxes' height
+  const top = Math.max(wh * 1.3, Math.min((o.buckling_wob || 0) * 1.08, wh * 3));
+  const xr = [Math.max(rl - 30, 0), rh + 30], yr = [0, cw(top)];
   const { ctx, X, Y, W, H } = plotFrame(cv, xr, yr);
   ctx.fillStyle = "#8a99aa";
   ctx.fillText(`RPM (rev/min)`, W / 2 - 30, H - 6);
