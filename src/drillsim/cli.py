@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -1133,11 +1134,15 @@ def serve(
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
         sock.bind((host, port))  # before the run starts: a busy port records nothing
+        sock.listen(2048)  # from the printed URL on, a client waits in the backlog
     except OSError as exc:
         sock.close()
         console.print(f"[red]cannot listen on {host}:{port}: {exc.strerror}; try --port")
         raise typer.Exit(2) from None
     port = sock.getsockname()[1]
+    # the simulation thread and the server share the GIL: hand it over in 1 ms rather than
+    # Python's 5 ms, or each socket write of a frame waits up to 5 ms for the GIL back
+    sys.setswitchinterval(0.001)
     app_ = create_app(session, write_token)
     config = uvicorn.Config(
         app_, host=host, port=port, log_level="warning", ws_max_size=16 * MAX_MESSAGE

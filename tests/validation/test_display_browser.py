@@ -107,13 +107,13 @@ def test_the_driller_changes_a_wob_limit_in_the_browser(server):
         page.select_option("#units", "metric")
         # the depth grows
         page.wait_for_function(
-            "() => { const v = document.querySelector('.num[data-channel=\"hole_depth\"] "
+            '() => { const v = document.querySelector(\'.num[data-channel="hole_depth"] '
             ".value'); return v && parseFloat(v.textContent.replace(/,/g, '')) > 1200.5; }",
             timeout=60_000,
         )
         d0 = _number(page, "hole_depth")
         page.wait_for_function(
-            f"() => parseFloat(document.querySelector('.num[data-channel=\"hole_depth\"] "
+            f'() => parseFloat(document.querySelector(\'.num[data-channel="hole_depth"] '
             f".value').textContent.replace(/,/g, '')) > {d0} + 0.3",
             timeout=60_000,
         )

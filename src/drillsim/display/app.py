@@ -39,14 +39,17 @@ from drillsim.display.session import (
 
 __all__ = ["MAX_BODY", "MAX_MESSAGE", "PUSH_EVERY", "create_app"]
 
-#: Wall time between two frames pushed to the viewers [s].
+#: Wall time between two frames pushed to a replay's viewer, and the longest between two
+#: frames of a live run (a paused run is pushed at this pace) [s]; a drilling run pushes
+#: each snapshot as the simulation makes it (:data:`~drillsim.display.session.SNAPSHOT_EVERY`).
 PUSH_EVERY = 0.2
+PUSH_IDLE = 1.0
 #: Largest request body a write may have [bytes].
 MAX_BODY = 16_384
 #: Largest WebSocket message a viewer may send [bytes]; a larger one is answered with an error.
 MAX_MESSAGE = 4_096
 #: Chart rows per frame at most (a run at full speed logs thousands a second: thinned).
-ROWS_PER_FRAME = 200
+ROWS_PER_FRAME = 60
 #: Frames queued for a slow viewer before the oldest are dropped.
 QUEUE_FRAMES = 8
 
@@ -68,6 +71,8 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
         try:
             yield
         finally:
+            if isinstance(session, LiveSession):
+                session.on_snapshot = None
             if task is not None:
                 task.cancel()
                 with contextlib.suppress(asyncio.CancelledError):
@@ -82,15 +87,20 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
     # -- the push to every viewer (live) ---------------------------------------------------------
     async def _broadcast():
         n_events = n_surveys = 0
+        fresh = asyncio.Event()
+        loop = asyncio.get_running_loop()
+        session.on_snapshot = lambda: loop.call_soon_threadsafe(fresh.set)
         while True:
-            await asyncio.sleep(PUSH_EVERY)
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(fresh.wait(), timeout=PUSH_IDLE)
+            fresh.clear()
             if not viewers:
-                session.take_rows()  # nobody to draw them: the store has them
+                session.take_rows(0)  # nobody to draw them: the store has them
                 n_events = len(session.events())
                 n_surveys = len(session.surveys())
                 continue
             snap = dict(session.snapshot())
-            rows = _thin(session.take_rows(), ROWS_PER_FRAME)
+            rows = session.take_rows(ROWS_PER_FRAME)
             events = session.events()
             surveys = session.surveys()
             snap["rows"] = rows
@@ -402,16 +412,6 @@ def _replay_command(player: dict, msg: dict) -> dict:
 
 def _refuse(exc: OperatorError):
     return JSONResponse({"accepted": False, "reason": exc.reason}, status_code=exc.status)
-
-
-def _thin(rows: list, n: int) -> list:
-    if len(rows) <= n:
-        return rows
-    step = math.ceil(len(rows) / n)
-    out = rows[::step]
-    if out[-1] is not rows[-1]:
-        out.append(rows[-1])
-    return out
 
 
 def _jsonable(v):

@@ -21,7 +21,6 @@ from __future__ import annotations
 import concurrent.futures
 import contextlib
 import math
-import queue
 import threading
 import time
 from collections import deque
@@ -69,8 +68,9 @@ TRACK: tuple[str, ...] = (
 _NAMES = tuple(c.name for c in CHANNELS)
 _INDEX = {n: i for i, n in enumerate(_NAMES)}
 _TRACK_INDEX = tuple(_INDEX[n] for n in TRACK)
-#: Wall time between two snapshots made by the simulation thread [s].
-SNAPSHOT_EVERY = 0.1
+#: Wall time between two snapshots made by the simulation thread [s]: the display's frame
+#: period (each snapshot is pushed to the viewers as it is made).
+SNAPSHOT_EVERY = 0.2
 #: Chart rows kept for the viewers between two pushes (about an hour at 1 Hz at 1x, or the
 #: rows of some seconds at full speed): the store keeps them all.
 ROWS_KEPT = 20_000
@@ -280,7 +280,7 @@ class LiveSession:
         self.paused = False
         self.state = "starting"
         self.error: str | None = None
-        self._commands: queue.Queue[_Command] = queue.Queue()
+        self._commands: deque[_Command] = deque()  # appended by the server, taken here
         self._wake = threading.Event()
         self._stop = False
         self._rows: deque = deque(maxlen=ROWS_KEPT)
@@ -295,6 +295,8 @@ class LiveSession:
         self._slid = 0.0
         self._depth = None
         self.run_id: int | None = None
+        #: Called (in the simulation thread) after each new snapshot: the display's push.
+        self.on_snapshot = None
         self.plan = _Plan(runner.simulator.well)
         self._thread = threading.Thread(target=self._loop, name="drillsim-run", daemon=True)
         runner.observe(self._on_frame)
@@ -330,13 +332,21 @@ class LiveSession:
         """The screens' state now (a new dict: safe to send)."""
         return self._snap
 
-    def take_rows(self) -> list:
-        """Chart rows logged since the last call: ``[t, *TRACK]``, SI."""
-        out = []
+    def take_rows(self, limit: int | None = None) -> list:
+        """Chart rows logged since the last call, every k-th for at most about ``limit`` of
+        them (the last one always): ``[t, *TRACK]``, SI."""
         rows = self._rows
+        raw = []
         while rows:
-            out.append(rows.popleft())
-        return out
+            raw.append(rows.popleft())
+        if limit == 0 or not raw:
+            return []
+        if limit is not None and len(raw) > limit:
+            last = raw[-1]
+            raw = raw[:: math.ceil(len(raw) / limit)]
+            if raw[-1] is not last:
+                raw.append(last)
+        return [[t, *(_num(row[i]) for i in _TRACK_INDEX)] for t, row in raw]
 
     def events(self) -> list[dict]:
         return list(self._events)
@@ -384,7 +394,7 @@ class LiveSession:
         fut: concurrent.futures.Future = concurrent.futures.Future()
         if self.ended:
             raise OperatorError(f"the run has ended ({self.state}); nothing can change", 409)
-        self._commands.put(_Command(apply, fut))
+        self._commands.append(_Command(apply, fut))
         self._wake.set()
         return fut
 
@@ -556,11 +566,8 @@ class LiveSession:
         self._t_anchor = self.runner.simulator.t
 
     def _drain(self) -> None:
-        while True:
-            try:
-                cmd = self._commands.get_nowait()
-            except queue.Empty:
-                return
+        while self._commands:
+            cmd = self._commands.popleft()
             try:
                 cmd.future.set_result(cmd.apply())
             except OperatorError as exc:
@@ -578,8 +585,10 @@ class LiveSession:
             self.state = "paused" if self.paused else "running"
             self._anchor()
             self._make_snapshot(force=True)
+            step = r.step
             while True:
-                self._drain()
+                if self._commands:
+                    self._drain()
                 if self._stop:
                     state = "stopped"
                     break
@@ -599,7 +608,7 @@ class LiveSession:
                         self._wake.wait(min(ahead, 0.1))
                         self._wake.clear()
                         continue
-                r.step()
+                step()
         except Exception as exc:
             state = "failed"
             self.error = f"{type(exc).__name__}: {exc}"
@@ -610,11 +619,8 @@ class LiveSession:
                 self.state = state
                 self._make_snapshot(force=True)
                 # a change queued as the run ended is refused, not left waiting
-                while True:
-                    try:
-                        cmd = self._commands.get_nowait()
-                    except queue.Empty:
-                        break
+                while self._commands:
+                    cmd = self._commands.popleft()
                     cmd.future.set_exception(OperatorError(f"the run has ended ({state})", 409))
 
     def _on_frame(self, frame: Frame) -> None:
@@ -632,7 +638,7 @@ class LiveSession:
         if frame.logged:
             row = frame.row
             self._row = row
-            self._rows.append([m.time, *(_num(row[i]) for i in _TRACK_INDEX)])
+            self._rows.append((m.time, row))  # made into chart rows when taken (thinned)
         self._frame = frame
         if time.perf_counter() - self._snap_wall >= SNAPSHOT_EVERY:
             self._make_snapshot()
@@ -686,6 +692,8 @@ class LiveSession:
             "directional": self._directional(frame),
         }
         self._snap = snap
+        if self.on_snapshot is not None:
+            self.on_snapshot()
 
     def _adr(self, frame, road) -> dict:
         ctl = self.runner.controller
