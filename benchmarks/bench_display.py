@@ -146,7 +146,8 @@ def main(scenario: str = "default") -> None:
     print(f"well: {scenario}, {head['simulated_time_s'] / 3600:.1f} simulated hours")
     print(f"{'':34}{'realtime factor':>16}{'wall [s]':>10}")
     print(
-        f"{'headless (drillsim run)':34}{head['realtime_factor']:>15,.0f}x{head['wall_time_s']:>10.1f}"
+        f"{'headless (drillsim run)':34}{head['realtime_factor']:>15,.0f}x"
+        f"{head['wall_time_s']:>10.1f}"
     )
     print(
         f"{'display, 1 viewer (serve --max-speed)':34}{disp['realtime_factor']:>15,.0f}x"
