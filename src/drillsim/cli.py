@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import signal
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -1140,9 +1139,6 @@ def serve(
         console.print(f"[red]cannot listen on {host}:{port}: {exc.strerror}; try --port")
         raise typer.Exit(2) from None
     port = sock.getsockname()[1]
-    # the simulation thread and the server share the GIL: hand it over in 1 ms rather than
-    # Python's 5 ms, or each socket write of a frame waits up to 5 ms for the GIL back
-    sys.setswitchinterval(0.001)
     app_ = create_app(session, write_token)
     config = uvicorn.Config(
         app_, host=host, port=port, log_level="warning", ws_max_size=16 * MAX_MESSAGE
