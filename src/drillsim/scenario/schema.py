@@ -8,6 +8,7 @@ and the allowed range: ``drill_string.components[3].id: must be smaller than od 
 from __future__ import annotations
 
 import itertools
+import math
 from typing import Annotated, Literal
 
 from pydantic import (
@@ -337,6 +338,27 @@ class MudSpec(_Model):
         description="drill with a mud density outside the formations' pore-fracture window "
         "(an underbalanced or a lossy well, on purpose); refused otherwise",
     )
+
+    @field_validator("fann")
+    @classmethod
+    def _fann(cls, v: dict[float, float]) -> dict[float, float]:
+        # a Fann 35 runs at 3 to 600 rev/min and its dial reads to 300 degrees (API RP 13B-1);
+        # some viscometers turn to 1,000 rev/min; the shear stress rises with the shear rate
+        if len(v) < 2:
+            raise ValueError(f"at least two readings are needed (got {len(v)})")
+        for speed, dial in v.items():
+            if not (math.isfinite(speed) and 0.0 < speed <= 1000.0):
+                raise ValueError(f"speed {speed!r} rev/min is outside (0, 1000]")
+            if not (math.isfinite(dial) and 0.0 <= dial <= 400.0):
+                raise ValueError(f"dial reading {dial!r} at {speed:g} rev/min is outside [0, 400]")
+        pairs = sorted(v.items())
+        for (s1, d1), (s2, d2) in zip(pairs[:-1], pairs[1:], strict=True):
+            if d2 < d1:
+                raise ValueError(
+                    f"the dial reading falls from {d1:g} at {s1:g} rev/min to {d2:g} at "
+                    f"{s2:g} rev/min: a fluid's shear stress rises with its shear rate"
+                )
+        return v
 
 
 class DrawworksSpec(_Model):

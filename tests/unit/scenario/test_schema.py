@@ -220,3 +220,20 @@ def test_physically_absurd_sizes_are_refused(path, value, field):
     with pytest.raises(ScenarioError) as err:
         load_scenario(_short(e=edit))
     assert any(field in p for p, _ in err.value.errors), err.value.errors
+
+
+@pytest.mark.parametrize(
+    ("fann", "match"),
+    [
+        ({600: 55.0}, "at least two readings"),
+        ({600: float("nan"), 300: 35.0}, "dial reading nan"),
+        ({600: 55.0, float("inf"): 35.0}, "speed inf"),
+        ({600: 55.0, 300: -1.0}, "dial reading -1"),
+        ({600: 30.0, 300: 35.0}, "falls from 35 at 300 rev/min"),
+    ],
+)
+def test_fann_readings_are_finite_in_range_and_rise_with_speed(fann, match):
+    data = load_scenario("short").model_dump(mode="json")
+    data["mud"]["fann"] = fann
+    with pytest.raises(ScenarioError, match=match):
+        load_scenario(data)
