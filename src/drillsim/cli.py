@@ -1076,9 +1076,19 @@ def serve(
         None, "--replay", metavar="RUN", help="Play stored run RUN back, read-only."
     ),
     paused: bool = typer.Option(False, "--paused", help="Start paused."),
+    wits: str = typer.Option(
+        None,
+        "--wits",
+        metavar="tcp://HOST:PORT",
+        help="Also stream WITS0 records over TCP (record 1 every logged second, 7 and 9 as "
+        "surveys and MWD readings arrive); e.g. tcp://127.0.0.1:5000.",
+    ),
+    display: bool = typer.Option(
+        True, "--display/--no-display", help="Serve the web display (off: only --wits)."
+    ),
 ) -> None:
     """The rig display in a web browser: the run drilling live (recorded in the store as
-    `drillsim run` records it) or a stored run played back."""
+    `drillsim run` records it) or a stored run played back; a WITS0 stream beside it."""
     import secrets
 
     try:
@@ -1099,6 +1109,24 @@ def serve(
         )
     if token is not None and len(token) < 8:
         raise typer.BadParameter("at least 8 characters", param_hint="--token")
+    wits_at = None
+    if wits is not None:
+        from drillsim.io.wits import parse_address
+
+        try:
+            wits_at = parse_address(wits, 5000)
+        except ValueError as exc:
+            raise typer.BadParameter(str(exc), param_hint="--wits") from None
+        if wits_at[0] not in _LOOPBACK and not token:
+            raise typer.BadParameter(
+                f"{wits_at[0]!r} is not a loopback address: give --token to stream beyond "
+                "this machine",
+                param_hint="--wits",
+            )
+        if replay is not None:
+            raise typer.BadParameter("a replay streams no WITS0", param_hint="--wits")
+    if not display and wits_at is None:
+        raise typer.BadParameter("--no-display needs --wits (nothing would be served)")
     if replay is not None:
         try:
             session = ReplaySession(store, replay)
@@ -1126,6 +1154,30 @@ def serve(
         session = LiveSession(runner, speed=None if max_speed else realtime)
         session.paused = paused
         write_token = token or secrets.token_urlsafe(16)
+    stream = None
+    if wits_at is not None:
+        from drillsim.io.wits import WitsStream
+
+        try:
+            stream = WitsStream(*wits_at)
+        except OSError as exc:
+            console.print(f"[red]cannot stream WITS0 on {wits}: {exc.strerror}")
+            raise typer.Exit(2) from None
+        stream.attach(session.runner)
+    if not display:
+        session.start()
+        session.wait_started()
+        console.print(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
+        console.print(f"WITS0: tcp://{stream.host}:{stream.port}")
+        try:
+            session.join()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            session.close()
+            stream.close()
+            console.print(f"run {session.run_id}: {session.state}")
+        return
     import socket
 
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
@@ -1155,9 +1207,13 @@ def serve(
         console.print(f"viewers:  {url}")
         console.print(f"driller:  {url}?token={write_token}")
         console.print(f"write token: {write_token}")
+        if stream is not None:
+            console.print(f"WITS0:    tcp://{stream.host}:{stream.port}")
     try:
         server.run(sockets=[sock])
     finally:
+        if stream is not None:
+            stream.close()
         if replay is None:
             session.close()
             console.print(f"run {session.run_id}: {session.state}")
@@ -1269,7 +1325,10 @@ def export(
     run_id: int = typer.Argument(..., metavar="RUN"),
     store: Path = _STORE,
     fmt: str = typer.Option(
-        "csv", "--format", help="csv, parquet, las (time-indexed), las-depth or survey."
+        "csv",
+        "--format",
+        help="csv, parquet, las (time-indexed), las-depth, survey, or witsml (a folder of "
+        "WITSML 1.4.1.1 documents: well, wellbore, trajectory, log).",
     ),
     output: Path = typer.Option(
         None, "-o", "--output", help="File to write (default: beside the run in the store)."
@@ -1279,13 +1338,21 @@ def export(
         "--units",
         help="default (rig-floor units: kN, kPa, L/min, m/h), si, metric or field.",
     ),
+    names: str = typer.Option(
+        "export",
+        "--names",
+        help="Column names: export (Hookload, SPP ...) or wits (the WITS0 mnemonics HKLA, "
+        "SPPA, DBTM ... where the standard has one).",
+    ),
 ) -> None:
     """Export a run's log (CSV, Parquet, LAS 2.0 by time or by depth) or its definitive survey."""
-    from drillsim.io.exports import UNIT_SETS, definitive_survey, export_log
+    from drillsim.io.exports import NAMES, UNIT_SETS, definitive_survey, export_log
 
-    if fmt not in ("csv", "parquet", "las", "las-depth", "survey"):
+    if names not in NAMES:
+        raise typer.BadParameter(f"{names!r}; use {', '.join(NAMES)}", param_hint="--names")
+    if fmt not in ("csv", "parquet", "las", "las-depth", "survey", "witsml"):
         raise typer.BadParameter(
-            f"{fmt!r}; use csv, parquet, las, las-depth or survey", param_hint="--format"
+            f"{fmt!r}; use csv, parquet, las, las-depth, survey or witsml", param_hint="--format"
         )
     if unit_set not in UNIT_SETS:
         raise typer.BadParameter(f"{unit_set!r}; use {', '.join(UNIT_SETS)}", param_hint="--units")
@@ -1293,6 +1360,14 @@ def export(
     suffix = {"csv": "csv", "parquet": "parquet", "las": "las", "las-depth": "las"}.get(fmt, "csv")
     name = {"survey": "survey", "las-depth": "log-depth"}.get(fmt, "log") + f".{suffix}"
     out = output or _run_folder(store, run_id) / name
+    if fmt == "witsml":
+        from drillsim.io.witsml_export import export_witsml
+
+        out = output or _run_folder(store, run_id) / "witsml"
+        files = export_witsml(rs, run_id, out)
+        rs.close()
+        console.print(f"wrote {len(files)} WITSML 1.4.1.1 documents in {out}")
+        return
     if fmt == "survey":
         df = definitive_survey(rs, run_id)
         with out.open("w") as fh:
@@ -1303,7 +1378,7 @@ def export(
             )
             df.to_csv(fh, index=False, float_format="%.3f")
     else:
-        export_log(rs, run_id, fmt, out, unit_set)
+        export_log(rs, run_id, fmt, out, unit_set, names)
     rs.close()
     console.print(f"wrote {out}")
 

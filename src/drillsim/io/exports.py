@@ -12,7 +12,15 @@ from drillsim import units
 from drillsim.interface import CHANNELS, RIG_STATES
 from drillsim.trajectory import minimum_curvature
 
-__all__ = ["FORMATS", "UNIT_SETS", "definitive_survey", "depth_frame", "export_log", "log_frame"]
+__all__ = [
+    "FORMATS",
+    "NAMES",
+    "UNIT_SETS",
+    "definitive_survey",
+    "depth_frame",
+    "export_log",
+    "log_frame",
+]
 
 #: Exported columns: (channel, log column), from the one channel table
 #: (:data:`drillsim.interface.CHANNELS`).
@@ -22,25 +30,33 @@ _EXPORTED = tuple((c, c.column) for c in CHANNELS if c.export_name is not None)
 UNIT_SETS = ("default", "si", "metric", "field")
 #: The formats of :func:`export_log`.
 FORMATS = ("csv", "parquet", "las", "las-depth")
+#: Column names of an export: the channel table's (``Hookload``), or the WITS0 mnemonics
+#: (``HKLA``) where the standard has one (:mod:`drillsim.io.wits`).
+NAMES = ("export", "wits")
 
 
-def _columns(unit_set: str):
+def _columns(unit_set: str, names: str = "export"):
     """(log column, export column, SI -> export factor) of each exported channel."""
+    from drillsim.io.wits import mnemonic
+
     if unit_set not in UNIT_SETS:
         raise ValueError(f"units must be one of {', '.join(UNIT_SETS)}; got {unit_set!r}")
+    if names not in NAMES:
+        raise ValueError(f"names must be one of {', '.join(NAMES)}; got {names!r}")
     out = []
     for c, col in _EXPORTED:
+        name = (mnemonic(c.name) or c.export_name) if names == "wits" else c.export_name
         if unit_set == "default" or c.kind == "dimensionless":
-            out.append((col, c.export_column, c.export_factor))
+            out.append((col, f"{name} [{c.export_unit}]", c.export_factor))
             continue
         unit = units.unit_for(c.kind, unit_set)
         factor = float(units.from_si(1.0, c.kind, unit))
         shown = units.unit_label(unit)
-        out.append((col, f"{c.export_name} [{shown}]", factor))
+        out.append((col, f"{name} [{shown}]", factor))
     return out
 
 
-def log_frame(store, run_id: int, unit_set: str = "default") -> pd.DataFrame:
+def log_frame(store, run_id: int, unit_set: str = "default", names: str = "export") -> pd.DataFrame:
     """The run's log with UTC timestamps, display units in the column names and the rig state
     named.
 
@@ -50,6 +66,8 @@ def log_frame(store, run_id: int, unit_set: str = "default") -> pd.DataFrame:
     run_id : int
     unit_set : {"default", "si", "metric", "field"}
         The rig-floor units of the channel table, or a unit system.
+    names : {"export", "wits"}
+        The channel table's column names, or the WITS0 mnemonics where the standard has one.
 
     Returns
     -------
@@ -57,7 +75,7 @@ def log_frame(store, run_id: int, unit_set: str = "default") -> pd.DataFrame:
         ``Time [UTC]`` (timezone-aware timestamps), ``Elapsed [s]``, ``Rig State Name``, then
         one column per exported channel.
     """
-    cols = _columns(unit_set)
+    cols = _columns(unit_set, names)
     df = store.log(run_id)
     start = datetime.fromisoformat(store.run(run_id)["started_utc"].replace("Z", "+00:00"))
     out = pd.DataFrame(index=df.index)
@@ -79,15 +97,17 @@ def log_frame(store, run_id: int, unit_set: str = "default") -> pd.DataFrame:
     return out.reset_index(drop=True)
 
 
-def depth_frame(store, run_id: int, unit_set: str = "default", step: float = 0.5):
+def depth_frame(
+    store, run_id: int, unit_set: str = "default", step: float = 0.5, names: str = "export"
+):
     """The drilled log indexed by hole depth: the last on-bottom sample in each ``step`` [m]
     of new hole (the depth-based log of a mud-logging unit).
 
     Returns a DataFrame indexed by ``Depth [m]`` (or ft in the field system) with the
     exported channels.
     """
-    frame = log_frame(store, run_id, unit_set)
-    depth_col = next(c for c in frame.columns if c.startswith("Hole Depth ["))
+    frame = log_frame(store, run_id, unit_set, names)
+    depth_col = next(c for c in frame.columns if c.startswith(("Hole Depth [", "DMEA [")))
     drilling = frame["Rig State Name"].isin(["rotating", "sliding"])
     on = frame[drilling]
     factor = (float(depth_col.endswith("[ft]")) and units.convert(1.0, "m", "ft")) or 1.0
@@ -117,16 +137,19 @@ def _las_header(las, store, run_id):
     las.other = f"Rig state codes: {codes}"
 
 
-def export_log(store, run_id: int, fmt: str, path, unit_set: str = "default") -> Path:
+def export_log(
+    store, run_id: int, fmt: str, path, unit_set: str = "default", names: str = "export"
+) -> Path:
     """Write the log to ``path`` as ``csv``, ``parquet``, ``las`` (time-indexed) or
-    ``las-depth`` (indexed by hole depth), in a unit set of :data:`UNIT_SETS`."""
+    ``las-depth`` (indexed by hole depth), in a unit set of :data:`UNIT_SETS`, its columns
+    named by the channel table or by WITS0 mnemonics (:data:`NAMES`)."""
     path = Path(path)
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {', '.join(FORMATS)}; got {fmt!r}")
     if fmt == "las-depth":
         import lasio
 
-        frame = depth_frame(store, run_id, unit_set)
+        frame = depth_frame(store, run_id, unit_set, names=names)
         las = lasio.LASFile()
         _las_header(las, store, run_id)
         unit = frame.index.name.rsplit(" [", 1)[1].rstrip("]")
@@ -135,7 +158,7 @@ def export_log(store, run_id: int, fmt: str, path, unit_set: str = "default") ->
         with path.open("w") as fh:
             las.write(fh, version=2.0)
         return path
-    df = log_frame(store, run_id, unit_set)
+    df = log_frame(store, run_id, unit_set, names)
     if fmt == "csv":
         text = df.copy()
         text["Time [UTC]"] = df["Time [UTC]"].dt.strftime("%Y-%m-%dT%H:%M:%S.%f").str[:-3] + "Z"

@@ -137,6 +137,7 @@ _LOG_KIND_BY_UNIT = {
     "s": "time",
     "K": "temperature",
     "m3": "volume",
+    "rad": "angle",
 }
 
 

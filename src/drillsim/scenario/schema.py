@@ -352,7 +352,7 @@ class MudSpec(_Model):
             if not (math.isfinite(dial) and 0.0 <= dial <= 400.0):
                 raise ValueError(f"dial reading {dial!r} at {speed:g} rev/min is outside [0, 400]")
         pairs = sorted(v.items())
-        for (s1, d1), (s2, d2) in zip(pairs[:-1], pairs[1:], strict=True):
+        for (s1, d1), (s2, d2) in itertools.pairwise(pairs):
             if d2 < d1:
                 raise ValueError(
                     f"the dial reading falls from {d1:g} at {s1:g} rev/min to {d2:g} at "
