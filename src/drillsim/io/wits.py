@@ -103,7 +103,7 @@ ITEMS: dict[str, WitsItem] = {
         WitsItem("0114", "HKLA", "hookload (avg)", "KDN", "force", _KDAN, 3),
         WitsItem("0116", "WOBA", "weight on bit (surf, avg)", "KDN", "force", _KDAN, 3),
         WitsItem("0118", "TQA", "rotary torque (surf, avg)", "KNM", "torque", 1.0e-3, 3),
-        WitsItem("0120", "RPMA", "rotary speed (surf, avg)", "RPM", "rotary_speed", 1.0, 1),
+        WitsItem("0120", "RPMA", "rotary speed (surf, avg)", "RPM", "rotary_speed", 1.0, 0),
         WitsItem("0121", "SPPA", "standpipe pressure (avg)", "KPA", "pressure", 1.0e-3, 1),
         WitsItem(
             "0129", "MFOA", "mud flow out (avg)", "L/M", "flow_rate", _f("flow_rate", "L/min"), 1
@@ -124,7 +124,7 @@ ITEMS: dict[str, WitsItem] = {
         WitsItem("0906", "TIME", "time (hhmmss)", "", "dimensionless", 1.0, 0),
         WitsItem("0908", "DMEA", "depth hole (meas)", "M", "length", 1.0, 2),
         WitsItem("0910", "DBTM", "depth bit (meas)", "M", "length", 1.0, 2),
-        WitsItem("0919", "MMRP", "downhole motor/bit RPM", "RPM", "rotary_speed", 1.0, 1),
+        WitsItem("0919", "MMRP", "downhole motor/bit RPM", "RPM", "rotary_speed", 1.0, 0),
     )
 }
 

@@ -144,7 +144,8 @@ _LOG_KIND_BY_UNIT = {
 def read_witsml_log(paths):
     """Read WITSML 1.4.1.1 ``log`` objects (one file or several chunks) into one table.
 
-    Each curve is converted through the units layer to drillsim's internal unit of its kind
+    The log's ``nullValue`` (-999.25 in Volve's) becomes NaN. Each curve is converted
+    through the units layer to drillsim's internal unit of its kind
     (rotary speed in rev/min, everything else SI) where the unit is known, and the column is
     named ``"<mnemonic> [<unit>]"``; unknown units are kept as given. The time index becomes a
     UTC ``DatetimeIndex``; rows from several chunks are concatenated in time order with exact
@@ -173,6 +174,11 @@ def read_witsml_log(paths):
             data = log.find(_NS + "logData")
             if data is None:
                 continue
+            null = log.findtext(_NS + "nullValue")
+            try:
+                null_value = float(null) if null is not None else None
+            except ValueError:
+                null_value = None
             mnemonics = data.findtext(_NS + "mnemonicList", "").split(",")
             uoms = data.findtext(_NS + "unitList", "").split(",")
             rows = [el.text.split(",") for el in data.findall(_NS + "data") if el.text]
@@ -182,7 +188,11 @@ def read_witsml_log(paths):
             index_col = mnemonics[0]
             out = {}
             for name, uom in zip(mnemonics[1:], uoms[1:], strict=False):
-                values = pd.to_numeric(table[name], errors="coerce").to_numpy(dtype=float)
+                values = pd.to_numeric(table[name], errors="coerce").to_numpy(
+                    dtype=float, copy=True
+                )
+                if null_value is not None:  # the log's null value is no reading
+                    values[values == null_value] = np.nan
                 kind = _LOG_KIND_BY_UNIT.get(uom)
                 if kind is not None:
                     values = units.to_si(values, uom, kind)

@@ -84,7 +84,10 @@ def _listen(port, out, stop):
 
 
 def test_an_independent_listener_reads_the_stream_equal_to_the_log(tmp_path):
+    from loguru import logger
     from witskit.decoder.wits_decoder import WITSDecoder
+
+    logger.remove()  # witskit logs every item it decodes at DEBUG
 
     runner = make_runner("short", tmp_path)
     stream = WitsStream("127.0.0.1", 0)
@@ -131,7 +134,7 @@ def test_an_independent_listener_reads_the_stream_equal_to_the_log(tmp_path):
         "0114": ("hookload [N]", 1e-4, 0.0005),
         "0116": ("wob_surface [N]", 1e-4, 0.0005),
         "0118": ("surface_torque [N.m]", 1e-3, 0.0005),
-        "0120": ("surface_rpm [rpm]", 1.0, 0.05),
+        "0120": ("surface_rpm [rpm]", 1.0, 0.5),  # a short integer in WITS0
         "0121": ("spp [Pa]", 1e-3, 0.05),
         "0130": ("flow_in [m3/s]", 60_000.0, 0.05),
         "0113": ("rop [m/s]", 3600.0, 0.005),
