@@ -1050,6 +1050,106 @@ def run(
 _LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
+def _serve_opcua(scenario, store, url, clock, user, password, token, realtime, display):
+    """`drillsim serve --opcua`: the run behind an OPC UA server, until TD or Ctrl-C."""
+    import asyncio
+    import secrets
+    from urllib.parse import urlparse
+
+    if display:
+        raise typer.BadParameter(
+            "the OPC UA server runs without the web display for now: add --no-display",
+            param_hint="--opcua",
+        )
+    if clock not in ("external", "wall"):
+        raise typer.BadParameter(f"{clock!r}; use external or wall", param_hint="--clock")
+    parsed = urlparse(url)
+    if parsed.scheme != "opc.tcp" or not parsed.hostname:
+        raise typer.BadParameter(f"{url!r}: give opc.tcp://HOST:PORT", param_hint="--opcua")
+    if parsed.hostname not in _LOOPBACK and not (token or password):
+        raise typer.BadParameter(
+            f"{parsed.hostname!r} is not a loopback address: give --opcua-password",
+            param_hint="--opcua",
+        )
+    try:
+        from drillsim.opcua import RigServer
+    except ImportError as exc:
+        console.print(f"[red]the OPC UA server needs: pip install 'drillsim[opcua]' ({exc.name})")
+        raise typer.Exit(2) from None
+    sc = _load_or_exit(scenario)
+    _well_or_exit(sc)
+    password = password or secrets.token_urlsafe(12)
+    rig = RigServer.for_scenario(
+        sc if scenario != sc.name else scenario,
+        store,
+        url=url,
+        user=user,
+        password=password,
+        clock=clock,
+        realtime=realtime,
+    )
+
+    async def main():
+        await rig.start()
+        console.print(f"run {rig.runner.writer.run_id} of '{rig.runner.scenario.name}' in {store}")
+        console.print(f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}")
+        try:
+            while True:
+                await asyncio.sleep(0.5)
+                if clock == "wall" and rig.runner.summary is not None:
+                    break
+        finally:
+            await rig.stop()
+
+    try:
+        asyncio.run(main())
+    except KeyboardInterrupt:
+        pass
+    except OSError as exc:
+        console.print(f"[red]cannot serve OPC UA on {url}: {exc.strerror or exc}")
+        raise typer.Exit(2) from None
+    console.print(
+        f"run {rig.runner.writer.run_id}: {(rig.runner.summary or {}).get('final_md_m')} m"
+    )
+
+
+@app.command()
+def control(
+    url: str = typer.Argument(..., help="The rig's OPC UA server, opc.tcp://HOST:PORT."),
+    driller: str = typer.Option("auto", "--driller", help="auto or roadmap."),
+    user: str = typer.Option("driller", "--user", help="The server's write user."),
+    password: str = typer.Option(
+        ..., "--password", envvar="DRILLSIM_OPCUA_PASSWORD", help="The server's write password."
+    ),
+    steering: str = typer.Option("auto", help="auto, pursuit, pi or areas."),
+) -> None:
+    """Drill a served well with a built-in driller as an outside OPC UA client (lock-step)."""
+    import asyncio
+
+    if driller not in ("auto", "roadmap"):
+        raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
+    from drillsim.control import drive
+
+    last = {"md": 0.0}
+
+    def progress(m):
+        if m.hole_depth >= last["md"] + 50.0:
+            last["md"] = m.hole_depth
+            console.print(f"{m.hole_depth:8.1f} m  t {m.time / 3600:6.2f} h")
+
+    try:
+        summary = asyncio.run(
+            drive(url, driller, user=user, password=password, steering=steering, progress=progress)
+        )
+    except (OSError, LookupError, TimeoutError) as exc:
+        console.print(f"[red]{url}: {exc}")
+        raise typer.Exit(2) from None
+    for k in ("td_reached", "final_md_m", "average_rop_m_per_h"):
+        console.print(f"{k}: {summary.get(k)}")
+    for tg in summary.get("targets", []):
+        console.print(f"miss distance {tg['name']}: {tg['miss_distance_m']:.2f} m")
+
+
 @app.command()
 def serve(
     scenario: str = typer.Argument("default", help="A built-in scenario or a scenario file."),
@@ -1086,6 +1186,26 @@ def serve(
     display: bool = typer.Option(
         True, "--display/--no-display", help="Serve the web display (off: only --wits)."
     ),
+    opcua: str = typer.Option(
+        None,
+        "--opcua",
+        metavar="opc.tcp://HOST:PORT",
+        help="Serve the rig over OPC UA for an outside controller (with --no-display), e.g. "
+        "opc.tcp://127.0.0.1:4840.",
+    ),
+    clock: str = typer.Option(
+        "external",
+        "--clock",
+        help="OPC UA clock: external (lock-step, the client calls Advance) or wall "
+        "(--realtime, or --max-speed).",
+    ),
+    opcua_user: str = typer.Option("driller", "--opcua-user", help="OPC UA user for writes."),
+    opcua_password: str = typer.Option(
+        None,
+        "--opcua-password",
+        envvar="DRILLSIM_OPCUA_PASSWORD",
+        help="OPC UA password for writes (default: a new one, printed at start).",
+    ),
 ) -> None:
     """The rig display in a web browser: the run drilling live (recorded in the store as
     `drillsim run` records it) or a stored run played back; a WITS0 stream beside it."""
@@ -1109,6 +1229,19 @@ def serve(
         )
     if token is not None and len(token) < 8:
         raise typer.BadParameter("at least 8 characters", param_hint="--token")
+    if opcua is not None:
+        _serve_opcua(
+            scenario,
+            store,
+            opcua,
+            clock,
+            opcua_user,
+            opcua_password,
+            token,
+            None if max_speed else realtime,
+            display,
+        )
+        return
     wits_at = None
     if wits is not None:
         from drillsim.io.wits import parse_address

@@ -39,7 +39,7 @@ LAYERS = (
     ("drillsim.wells", "drillsim.io"),
     ("drillsim.engine", "drillsim.automation"),
     ("drillsim.runner", "drillsim.report", "drillsim.analysis", "drillsim.gym"),
-    ("drillsim.sweep", "drillsim.display"),
+    ("drillsim.sweep", "drillsim.display", "drillsim.opcua", "drillsim.control"),
     ("drillsim.cli",),
 )
 LAYER = {name: i for i, names in enumerate(LAYERS) for name in names}

@@ -1,0 +1,540 @@
+"""The rig over OPC UA: an outside controller reads the sensors and writes the setpoints.
+
+:class:`RigServer` serves a run (a :class:`~drillsim.runner.Runner` whose controller is what
+the clients write) with `asyncua <https://github.com/FreeOpcUa/opcua-asyncio>`_. The address
+space, under ``Objects/DrillingRig`` in the namespace ``urn:drillsim:rig``:
+
+- ``Rig``, ``Bit``, ``Hole``, ``Mud``: every reading of
+  :class:`~drillsim.interface.Measurements`, each a ``Double`` with its unit as
+  ``EngineeringUnits`` (``EUInformation``, UNECE codes), a source timestamp (the run's start
+  plus the simulated time) and a status code. Browse names are the D-WIS signal prototypes
+  (DDHub semantic vocabulary, ``SignalPrototypes``) where there is one: ``HookLoad``,
+  ``HookPosition``, ``SurfaceRPM``, ``SurfaceTorque``, ``SPP``, ``FlowRateIn``,
+  ``FlowRateOut``, ``BitDepth``, ``HoleDepth``, ``WOB``, ``ROP``, ``DownholeRPM``,
+  ``Inclination``, ``Azimuth``; drillsim's own names where it has none (``Toolface``,
+  ``MWDDepth``, ``RigState``, ``Clipped``).
+- ``SetPoints``: what the controller commands (:class:`~drillsim.interface.Setpoints`),
+  writable with a user and password: ``WOB``, ``SurfaceRPM``, ``FlowRateIn``, ``ROPLimit``,
+  ``HookVelocity`` with ``HookVelocityControl`` (off: the rig's own WOB control),
+  ``Toolface``, ``SteeringRatio``, ``SoftTorque``, ``OnBottom``.
+- ``DrillerLimits``: ``WOBMax``, ``SurfaceRPMMax``, ``FlowRateInMax``, ``ROPMax``,
+  ``HookVelocityMax`` (0 lifts one), clipping whatever the controller writes.
+- ``Survey``: the latest station (``MeasuredDepth``, ``Inclination``, ``Azimuth``,
+  ``Accepted``) and the stations taken at the last step (arrays).
+- ``Alarms``: ``LastEvent``, ``EventCount``.
+- ``Simulation``: ``Time``, ``Step``, ``Done``, ``Clock``, ``Scenario`` (YAML), ``Summary``
+  (JSON at the end) and the method ``Advance(steps)`` of the lock-step clock.
+
+Clocks: ``external`` -- the run steps only when a client calls ``Advance``, with the setpoints
+as written (deterministic: the same client and seed give the same well); ``wall`` -- the run
+steps by itself at ``realtime`` times the wall clock.
+
+Security: anonymous clients browse and read; writing and ``Advance`` need the user and
+password (``UserNameIdentityToken``). A write out of range, NaN or of the wrong type is
+refused with a Bad status code (``BadOutOfRange``, ``BadTypeMismatch``); the refusal, with
+its reason, is recorded in the run store as an ``opcua`` event, and the run goes on.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import math
+import time
+from dataclasses import dataclass
+from datetime import datetime, timedelta
+
+from asyncua import Server, ua
+from asyncua.crypto.permission_rules import PermissionRuleset, User, UserRole
+
+from drillsim.interface import Measurements, RigState, SetpointError, Setpoints
+
+__all__ = ["NAMESPACE", "READINGS", "SETPOINTS", "NodeController", "RigServer"]
+
+NAMESPACE = "urn:drillsim:rig"
+
+
+@dataclass(frozen=True)
+class _Var:
+    folder: str
+    name: str  # browse name
+    field: str  # Measurements / Setpoints field
+    unit: str  # display symbol
+    unece: str  # UNECE common code (OPC UA EUInformation)
+    description: str
+
+
+#: The readings: (folder, browse name, Measurements field, unit, UNECE code, description).
+READINGS: tuple[_Var, ...] = (
+    _Var("Rig", "HookLoad", "hookload", "N", "NEW", "hookload from the deadline sensor"),
+    _Var("Rig", "HookPosition", "block_position", "m", "MTR", "block height above the floor"),
+    _Var("Rig", "SurfaceRPM", "surface_rpm", "rpm", "RPM", "top-drive speed"),
+    _Var("Rig", "SurfaceTorque", "surface_torque", "N.m", "NU", "top-drive torque"),
+    _Var("Mud", "SPP", "spp", "Pa", "PAL", "standpipe pressure"),
+    _Var("Mud", "FlowRateIn", "flow_in", "m3/s", "MQS", "pump flow in"),
+    _Var("Mud", "FlowRateOut", "flow_out", "m3/s", "MQS", "flow out"),
+    _Var("Bit", "BitDepth", "bit_depth", "m", "MTR", "bit measured depth"),
+    _Var("Bit", "WOB", "wob", "N", "NEW", "surface WOB (off-bottom less on-bottom hookload)"),
+    _Var("Bit", "ROP", "rop", "m/s", "MTS", "rate of penetration"),
+    _Var("Bit", "DownholeRPM", "mwd_bit_rpm", "rpm", "RPM", "MWD downhole speed"),
+    _Var("Hole", "HoleDepth", "hole_depth", "m", "MTR", "hole measured depth"),
+    _Var("Hole", "MWDDepth", "mwd_depth", "m", "MTR", "measured depth of the MWD sensor"),
+    _Var("Hole", "Inclination", "mwd_inc", "deg", "DD", "MWD inclination"),
+    _Var("Hole", "Azimuth", "mwd_azi", "deg", "DD", "MWD azimuth"),
+    _Var("Hole", "Toolface", "mwd_toolface", "deg", "DD", "MWD toolface"),
+)
+#: The setpoints: (folder, browse name, Setpoints field, unit, UNECE code, description).
+SETPOINTS: tuple[_Var, ...] = (
+    _Var("SetPoints", "WOB", "wob", "N", "NEW", "weight on bit for the rig's WOB control"),
+    _Var("SetPoints", "SurfaceRPM", "rpm", "rpm", "RPM", "top-drive speed"),
+    _Var("SetPoints", "FlowRateIn", "flow_rate", "m3/s", "MQS", "pump rate"),
+    _Var("SetPoints", "ROPLimit", "rop_max", "m/s", "MTS", "largest ROP the WOB control drills"),
+    _Var("SetPoints", "HookVelocity", "block_speed", "m/s", "MTS", "block lowering speed"),
+    _Var("SetPoints", "Toolface", "toolface", "deg", "DD", "steering toolface"),
+    _Var("SetPoints", "SteeringRatio", "steering_ratio", "-", "C62", "steering ratio"),
+)
+_BOOL_SETPOINTS = {
+    "SoftTorque": "soft_torque",
+    "OnBottom": "on_bottom",
+    "HookVelocityControl": None,  # on: HookVelocity drives the block; off: block_speed None
+}
+#: Driller's limits (``Runner.set_limits``): browse name, limit, unit, UNECE code.
+LIMITS = (
+    ("WOBMax", "wob_max", "N", "NEW"),
+    ("SurfaceRPMMax", "rpm_max", "rpm", "RPM"),
+    ("FlowRateInMax", "flow_max", "m3/s", "MQS"),
+    ("ROPMax", "rop_max", "m/s", "MTS"),
+    ("HookVelocityMax", "block_speed_max", "m/s", "MTS"),
+)
+
+
+_LIMIT_FIELD = {
+    "wob_max": "wob",
+    "rpm_max": "rpm",
+    "flow_max": "flow_rate",
+    "rop_max": "rop_max",
+    "block_speed_max": "block_speed",
+}
+
+
+def _unit_id(code: str) -> int:
+    """OPC UA Part 8: a UNECE common code's UnitId, its characters as bytes."""
+    uid = 0
+    for ch in code:
+        uid = (uid << 8) | ord(ch)
+    return uid
+
+
+def _eu(unit: str, code: str) -> ua.EUInformation:
+    return ua.EUInformation(
+        NamespaceUri="http://www.opcfoundation.org/UA/units/un/cefact",
+        UnitId=_unit_id(code),
+        DisplayName=ua.LocalizedText(unit),
+        Description=ua.LocalizedText(unit),
+    )
+
+
+class NodeController:
+    """The controller of a run served over OPC UA: the setpoints as the clients wrote them."""
+
+    def __init__(self):
+        self.setpoints = Setpoints(on_bottom=False)
+
+    def reset(self) -> None:
+        pass
+
+    def step(self, m: Measurements) -> Setpoints:
+        return self.setpoints
+
+
+class _Users:
+    """Anonymous readers; one user with a password for the writes and the clock."""
+
+    def __init__(self, user: str, password: str):
+        self.user, self.password = user, password
+
+    def get_user(self, iserver, username=None, password=None, certificate=None):
+        if username is None:
+            return User(role=UserRole.Anonymous)
+        if username == self.user and password == self.password:
+            return User(role=UserRole.User, name=username)
+        return None  # wrong credentials: the session is refused
+
+
+class _Rules(PermissionRuleset):
+    """Anonymous: sessions, browse, read, subscriptions; a user: writes and calls as well."""
+
+    _WRITE = frozenset(
+        {
+            ua.NodeId(ua.ObjectIds.WriteRequest_Encoding_DefaultBinary),
+            ua.NodeId(ua.ObjectIds.CallRequest_Encoding_DefaultBinary),
+        }
+    )
+
+    def check_validity(self, user, action_type_id, body):
+        if user is None:
+            return True
+        if user.role == UserRole.Anonymous:
+            return action_type_id not in self._WRITE
+        return True
+
+
+class RigServer:
+    """A run served over OPC UA.
+
+    Parameters
+    ----------
+    runner : Runner
+        Its controller should be a :class:`NodeController` (made by :meth:`for_scenario`).
+    url : str
+        ``opc.tcp://127.0.0.1:4840`` by default.
+    user, password : str
+        The credentials writes and ``Advance`` need.
+    clock : {"external", "wall"}
+    realtime : float, optional
+        Pace of the ``wall`` clock [x real time]; as fast as it goes if None.
+    scenario_text : str
+        The scenario as YAML (served in ``Simulation/Scenario``).
+    """
+
+    def __init__(
+        self,
+        runner,
+        url="opc.tcp://127.0.0.1:4840",
+        *,
+        user="driller",
+        password,
+        clock="external",
+        realtime=None,
+        scenario_text="",
+    ):
+        if clock not in ("external", "wall"):
+            raise ValueError(f"clock must be 'external' or 'wall'; got {clock!r}")
+        self.runner = runner
+        self.url = url
+        self.clock = clock
+        self.realtime = realtime
+        self.scenario_text = scenario_text
+        self.server = Server(user_manager=_Users(user, password))
+        self.refused: list[str] = []
+        self.steps = 0
+        self._nodes: dict[str, ua.NodeId] = {}
+        self._epoch = None
+        self._sp_values: dict[str, object] = {}
+        self._survey = None
+
+    @classmethod
+    def for_scenario(cls, scenario, store_dir, **kwargs) -> RigServer:
+        """A server over a new run of ``scenario`` (recorded in ``store_dir``)."""
+        from drillsim.runner import Runner, _dump_yaml
+        from drillsim.scenario import load_scenario, scenario_yaml
+
+        sc = load_scenario(scenario)
+        text = (
+            scenario_yaml(sc.name)
+            if isinstance(scenario, str) and scenario == sc.name
+            else _dump_yaml(sc)
+        )
+        runner = Runner(
+            sc, NodeController(), store_dir, extra={"driller": "opcua"}, scenario_text=text
+        )
+        return cls(runner, scenario_text=text, **kwargs)
+
+    # -- the address space -----------------------------------------------------------------------
+    async def start(self) -> None:
+        srv = self.server
+        await srv.init()
+        srv.set_endpoint(self.url)
+        srv.set_server_name("drillsim rig")
+        srv.set_security_policy([ua.SecurityPolicyType.NoSecurity], permission_ruleset=_Rules())
+        srv.set_identity_tokens([ua.AnonymousIdentityToken, ua.UserNameIdentityToken])
+        idx = await srv.register_namespace(NAMESPACE)
+        self._idx = idx
+        rig = await srv.nodes.objects.add_object(idx, "DrillingRig")
+        folders = {}
+        for name in ("Rig", "Bit", "Hole", "Mud", "SetPoints", "DrillerLimits", "Survey"):
+            folders[name] = await rig.add_object(idx, name)
+        folders["Alarms"] = await rig.add_object(idx, "Alarms")
+        folders["Simulation"] = await rig.add_object(idx, "Simulation")
+        for v in READINGS:
+            await self._variable(
+                folders[v.folder], v.name, math.nan, v.unit, v.unece, v.description
+            )
+        await self._variable(
+            folders["Rig"], "RigState", 0, None, None, "rig-state code", ua.VariantType.Int32
+        )
+        await self._variable(folders["Rig"], "RigStateName", "", None, None, "rig state")
+        await self._variable(
+            folders["Rig"], "Clipped", [], None, None, "equipment limits hit", ua.VariantType.String
+        )
+        sp0 = self.runner.controller.setpoints
+        for v in SETPOINTS:
+            value = getattr(sp0, v.field)
+            await self._variable(
+                folders["SetPoints"],
+                v.name,
+                0.0 if value is None else float(value),
+                v.unit,
+                v.unece,
+                v.description,
+                writable=True,
+            )
+        for name, field in _BOOL_SETPOINTS.items():
+            value = bool(getattr(sp0, field)) if field else sp0.block_speed is not None
+            await self._variable(folders["SetPoints"], name, value, None, None, name, writable=True)
+        for name, _lim, unit, code in LIMITS:
+            await self._variable(
+                folders["DrillerLimits"], name, 0.0, unit, code, f"{name} (0: none)", writable=True
+            )
+        sv = folders["Survey"]
+        await self._variable(sv, "MeasuredDepth", math.nan, "m", "MTR", "latest survey MD")
+        await self._variable(
+            sv, "SurveyInclination", math.nan, "deg", "DD", "latest survey inclination"
+        )
+        await self._variable(sv, "SurveyAzimuth", math.nan, "deg", "DD", "latest survey azimuth")
+        await self._variable(sv, "Accepted", False, None, None, "latest survey passed QC")
+        for name in ("StepMD", "StepInclination", "StepAzimuth"):
+            await self._variable(
+                sv, name, [], None, None, "stations taken at the last step", ua.VariantType.Double
+            )
+        await self._variable(sv, "StepAccepted", [], None, None, "their QC", ua.VariantType.Boolean)
+        await self._variable(folders["Alarms"], "LastEvent", "", None, None, "the last event")
+        await self._variable(
+            folders["Alarms"], "EventCount", 0, None, None, "events so far", ua.VariantType.UInt32
+        )
+        sim = folders["Simulation"]
+        await self._variable(sim, "Time", 0.0, "s", "SEC", "simulated time")
+        await self._variable(sim, "Step", 0, None, None, "steps so far", ua.VariantType.UInt64)
+        await self._variable(sim, "Done", False, None, None, "TD or the time limit reached")
+        await self._variable(sim, "Clock", self.clock, None, None, "external (lock-step) or wall")
+        await self._variable(sim, "Scenario", self.scenario_text, None, None, "the scenario (YAML)")
+        await self._variable(sim, "Summary", "", None, None, "the run's summary (JSON, at the end)")
+        await sim.add_method(
+            idx,
+            "Advance",
+            self._advance,
+            [ua.VariantType.UInt32],
+            [ua.VariantType.Double, ua.VariantType.Boolean],
+        )
+        # the writes of the setpoints and limits are checked here before they are taken
+        service = srv.iserver.attribute_service
+        self._write_through = service.write
+        service.write = self._checked_write
+        m = self.runner.start()
+        self._epoch = datetime.fromisoformat(
+            self.runner.store.run(self.runner.writer.run_id)["started_utc"].replace("Z", "+00:00")
+        )
+        self.runner.observe_events(self._on_event)
+        self._events = 0
+        await self._publish(m)
+        await srv.start()
+        if self.clock == "wall":
+            self._task = asyncio.create_task(self._wall())
+
+    async def _variable(
+        self, parent, name, value, unit, code, description, vtype=None, writable=False
+    ):
+        idx = self._idx
+        if vtype is None:
+            node = await parent.add_variable(idx, name, value)
+        else:
+            node = await parent.add_variable(idx, name, ua.Variant(value, vtype))
+        await node.set_writable(writable)
+        if unit is not None:
+            await node.add_property(idx, "EngineeringUnits", _eu(unit, code))
+        await node.write_attribute(
+            ua.AttributeIds.Description, ua.DataValue(ua.Variant(ua.LocalizedText(description)))
+        )
+        key = f"{(await parent.read_browse_name()).Name}/{name}"
+        self._nodes[key] = node.nodeid
+        return node
+
+    async def stop(self) -> None:
+        task = getattr(self, "_task", None)
+        if task is not None:
+            task.cancel()
+        if self.runner.summary is None and self.runner.writer is not None:
+            self.runner.finish("finished" if self.runner.done else "stopped")
+        await self.server.stop()
+
+    # -- writes ------------------------------------------------------------------------------
+    async def _checked_write(self, params: ua.WriteParameters, user=None):
+        by_id = {v: k for k, v in self._nodes.items()}
+        keep, results = [], {}
+        for i, wv in enumerate(params.NodesToWrite):
+            key = by_id.get(wv.NodeId)
+            if key is not None and wv.AttributeId == ua.AttributeIds.Value:
+                checked = self._check(key, wv.Value.Value)
+                if checked is not None:
+                    code, reason = checked
+                    who = getattr(user, "name", None) or "anonymous"
+                    msg = f"refused write of {key} = {wv.Value.Value.Value!r} by {who}: {reason}"
+                    self.refused.append(msg)
+                    self.runner.record_event(self.runner.simulator.t, "opcua", msg)
+                    results[i] = ua.StatusCode(code)
+                    continue
+            keep.append((i, wv))
+        out = []
+        if keep:
+            sub = ua.WriteParameters()
+            sub.NodesToWrite = [wv for _, wv in keep]
+            out = (
+                await self._write_through(sub, user=user)
+                if user is not None
+                else await self._write_through(sub)
+            )
+        for (i, wv), status in zip(keep, out, strict=True):
+            results[i] = status
+            key = by_id.get(wv.NodeId)
+            if key is not None and status.is_good():
+                self._take(key, wv.Value.Value.Value)
+        return [results[i] for i in range(len(params.NodesToWrite))]
+
+    def _check(self, key: str, variant):
+        """None for a good write, else ``(status code, reason)``."""
+        folder, name = key.split("/", 1)
+        value = variant.Value if variant is not None else None
+        mismatch = ua.StatusCodes.BadTypeMismatch
+        out_of_range = ua.StatusCodes.BadOutOfRange
+        if folder == "SetPoints":
+            field = next((v.field for v in SETPOINTS if v.name == name), None)
+            if field is not None:
+                if isinstance(value, bool) or not isinstance(value, (int, float)):
+                    return mismatch, f"{name} takes a Double, got {type(value).__name__}"
+                try:
+                    self.runner.controller.setpoints.replace(**{field: float(value)})
+                except SetpointError as exc:
+                    return out_of_range, str(exc)
+                return None
+            if name in _BOOL_SETPOINTS and not isinstance(value, bool):
+                return mismatch, f"{name} takes a Boolean, got {type(value).__name__}"
+            return None
+        if folder == "DrillerLimits":
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                return mismatch, f"{name} takes a Double, got {type(value).__name__}"
+            if not math.isfinite(value) or value < 0:
+                return out_of_range, f"{name} must be a finite number >= 0 (0: none), got {value!r}"
+            lim = next(lim for n, lim, _, _ in LIMITS if n == name)
+            if value > 0:
+                try:
+                    Setpoints().replace(**{_LIMIT_FIELD[lim]: float(value)})
+                except SetpointError as exc:
+                    return out_of_range, str(exc)
+            return None
+        return ua.StatusCodes.BadNotWritable, "read-only"
+
+    def _take(self, key: str, value) -> None:
+        folder, name = key.split("/", 1)
+        ctl = self.runner.controller
+        if folder == "SetPoints":
+            self._sp_values[name] = value
+            sp = ctl.setpoints
+            field = next((v.field for v in SETPOINTS if v.name == name), None)
+            if field == "block_speed":
+                if sp.block_speed is not None:
+                    ctl.setpoints = sp.replace(block_speed=float(value))
+            elif field is not None:
+                ctl.setpoints = sp.replace(**{field: float(value)})
+            elif name == "HookVelocityControl":
+                v = float(self._sp_values.get("HookVelocity", 0.0)) if value else None
+                ctl.setpoints = sp.replace(block_speed=v)
+            else:
+                ctl.setpoints = sp.replace(**{_BOOL_SETPOINTS[name]: bool(value)})
+        elif folder == "DrillerLimits":
+            lim = next(lim for n, lim, _, _ in LIMITS if n == name)
+            self.runner.set_limits(**{lim: float(value) if value > 0 else None})
+
+    # -- the clock ---------------------------------------------------------------------------
+    async def _advance(self, parent, steps):
+        n = int(steps.Value) if isinstance(steps, ua.Variant) else int(steps)
+        if self.clock != "external":
+            raise ua.UaStatusCodeError(ua.StatusCodes.BadInvalidState)
+        if n < 1 or n > 100_000:
+            raise ua.UaStatusCodeError(ua.StatusCodes.BadOutOfRange)
+        m = self.runner.measurements
+        for _ in range(n):
+            if self.runner.done:
+                break
+            frame = self.runner.step()
+            m = frame.measurements
+            self.steps += 1
+        if self.runner.done and self.runner.summary is None:
+            self.runner.finish("finished")
+        await self._publish(m)
+        return [
+            ua.Variant(float(m.time), ua.VariantType.Double),
+            ua.Variant(bool(m.done), ua.VariantType.Boolean),
+        ]
+
+    async def _wall(self) -> None:
+        r = self.runner
+        wall0, t0 = time.perf_counter(), r.simulator.t
+        while not r.done:
+            if self.realtime:
+                ahead = (r.simulator.t - t0) / self.realtime - (time.perf_counter() - wall0)
+                if ahead > 0:
+                    await asyncio.sleep(min(ahead, 0.5))
+                    continue
+            frame = r.step()
+            self.steps += 1
+            await self._publish(frame.measurements)
+            if not self.realtime:
+                await asyncio.sleep(0)
+        if r.summary is None:
+            r.finish("finished")
+        await self._publish(r.measurements)
+
+    # -- publishing --------------------------------------------------------------------------
+    def _on_event(self, t, kind, message) -> None:
+        self._events += 1
+        self._last_event = f"{t:.0f} s {kind}: {message}"
+
+    async def _set(self, key, variant, stamp):
+        dv = ua.DataValue(
+            variant, StatusCode=ua.StatusCode(ua.StatusCodes.Good), SourceTimestamp=stamp
+        )
+        await self.server.write_attribute_value(self._nodes[key], dv)
+
+    async def _publish(self, m: Measurements) -> None:
+        stamp = self._epoch + timedelta(seconds=float(m.time))
+        D = ua.VariantType.Double
+        for v in READINGS:
+            await self._set(
+                f"{v.folder}/{v.name}", ua.Variant(float(getattr(m, v.field)), D), stamp
+            )
+        await self._set("Rig/RigState", ua.Variant(int(m.rig_state), ua.VariantType.Int32), stamp)
+        await self._set(
+            "Rig/RigStateName",
+            ua.Variant(RigState(m.rig_state).name.lower(), ua.VariantType.String),
+            stamp,
+        )
+        await self._set("Rig/Clipped", ua.Variant(list(m.clipped), ua.VariantType.String), stamp)
+        st = list(m.surveys)
+        await self._set("Survey/StepMD", ua.Variant([float(s[0]) for s in st], D), stamp)
+        await self._set("Survey/StepInclination", ua.Variant([float(s[1]) for s in st], D), stamp)
+        await self._set("Survey/StepAzimuth", ua.Variant([float(s[2]) for s in st], D), stamp)
+        await self._set(
+            "Survey/StepAccepted",
+            ua.Variant([bool(s[3]) for s in st], ua.VariantType.Boolean),
+            stamp,
+        )
+        if st:
+            md, inc, azi, ok = st[-1][:4]
+            await self._set("Survey/MeasuredDepth", ua.Variant(float(md), D), stamp)
+            await self._set("Survey/SurveyInclination", ua.Variant(float(inc), D), stamp)
+            await self._set("Survey/SurveyAzimuth", ua.Variant(float(azi), D), stamp)
+            await self._set("Survey/Accepted", ua.Variant(bool(ok), ua.VariantType.Boolean), stamp)
+        await self._set("Alarms/EventCount", ua.Variant(self._events, ua.VariantType.UInt32), stamp)
+        if self._events:
+            await self._set(
+                "Alarms/LastEvent", ua.Variant(self._last_event, ua.VariantType.String), stamp
+            )
+        await self._set("Simulation/Time", ua.Variant(float(m.time), D), stamp)
+        await self._set("Simulation/Step", ua.Variant(self.steps, ua.VariantType.UInt64), stamp)
+        await self._set("Simulation/Done", ua.Variant(bool(m.done), ua.VariantType.Boolean), stamp)
+        if self.runner.summary is not None:
+            await self._set(
+                "Simulation/Summary",
+                ua.Variant(json.dumps(self.runner.summary), ua.VariantType.String),
+                stamp,
+            )

@@ -1,0 +1,148 @@
+"""The rig over OPC UA (asyncua): the address space browsed, the lock-step clock, the
+security and the refusals. The full well through a server in another process is in
+tests/validation/test_opcua_lockstep.py (slow)."""
+
+import asyncio
+import math
+import socket
+
+import numpy as np
+import pytest
+
+asyncua = pytest.importorskip("asyncua", reason="the OPC UA server needs the 'opcua' extra")
+
+from asyncua import Client, ua  # noqa: E402
+
+from drillsim.control import browse, drive  # noqa: E402
+from drillsim.opcua import READINGS, RigServer  # noqa: E402
+from drillsim.runner import make_runner  # noqa: E402
+from drillsim.store import RunStore  # noqa: E402
+
+PASSWORD = "test-password-1"
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _run(coro):
+    return asyncio.run(coro)
+
+
+async def _served(tmp_path, body):
+    url = f"opc.tcp://127.0.0.1:{_port()}"
+    rig = RigServer.for_scenario("short", tmp_path, url=url, password=PASSWORD)
+    await rig.start()
+    try:
+        return await body(rig, url)
+    finally:
+        await rig.stop()
+
+
+def test_the_address_space_is_browsed_with_units(tmp_path):
+    async def body(rig, url):
+        async with Client(url) as c:  # anonymous
+            nodes = await browse(c)
+            for v in READINGS:
+                node = nodes[f"{v.folder}/{v.name}"]
+                eu = await (
+                    await node.get_child(f"{node.nodeid.NamespaceIndex}:EngineeringUnits")
+                ).read_value()
+                assert eu.DisplayName.Text == v.unit
+                dv = await node.read_data_value()
+                assert dv.StatusCode.is_good() and dv.SourceTimestamp is not None
+            for key in (
+                "SetPoints/WOB",
+                "SetPoints/OnBottom",
+                "Simulation/Scenario",
+                "Alarms/LastEvent",
+            ):
+                assert key in nodes, key
+            assert "name: short" in await nodes["Simulation/Scenario"].read_value()
+            return True
+
+    assert _run(_served(tmp_path, body))
+
+
+def test_anonymous_clients_read_but_cannot_write_or_advance(tmp_path):
+    async def body(rig, url):
+        async with Client(url) as c:
+            nodes = await browse(c)
+            with pytest.raises(ua.UaStatusCodeError, match="BadUserAccessDenied"):
+                await nodes["SetPoints/WOB"].write_value(ua.Variant(50e3, ua.VariantType.Double))
+            sim = await nodes["Simulation/Time"].get_parent()
+            adv = await sim.get_child(f"{sim.nodeid.NamespaceIndex}:Advance")
+            with pytest.raises(ua.UaStatusCodeError, match="BadUserAccessDenied"):
+                await sim.call_method(adv, ua.Variant(1, ua.VariantType.UInt32))
+        assert rig.runner.controller.setpoints.wob == 0.0
+        bad = Client(url)
+        bad.set_user("driller")
+        bad.set_password("wrong")
+        with pytest.raises(ua.UaError):
+            async with bad:
+                pass
+        return True
+
+    assert _run(_served(tmp_path, body))
+
+
+def test_bad_writes_are_refused_with_a_reason_and_logged(tmp_path):
+    async def body(rig, url):
+        c = Client(url)
+        c.set_user("driller")
+        c.set_password(PASSWORD)
+        async with c:
+            nodes = await browse(c)
+            wob = nodes["SetPoints/WOB"]
+            await wob.write_value(ua.Variant(80e3, ua.VariantType.Double))  # accepted
+            assert rig.runner.controller.setpoints.wob == 80e3
+            for bad in (-5.0, 3.0e6, math.nan):
+                with pytest.raises(ua.UaStatusCodeError, match="BadOutOfRange"):
+                    await wob.write_value(ua.Variant(bad, ua.VariantType.Double))
+            with pytest.raises(ua.UaStatusCodeError, match="BadTypeMismatch"):
+                await wob.write_value(ua.Variant("lots", ua.VariantType.String))
+            with pytest.raises(ua.UaStatusCodeError, match="BadOutOfRange"):
+                await nodes["DrillerLimits/WOBMax"].write_value(
+                    ua.Variant(-1.0, ua.VariantType.Double)
+                )
+            assert rig.runner.controller.setpoints.wob == 80e3  # nothing changed
+            sim = await nodes["Simulation/Time"].get_parent()
+            adv = await sim.get_child(f"{sim.nodeid.NamespaceIndex}:Advance")
+            t0 = await nodes["Simulation/Time"].read_value()
+            t, done = await sim.call_method(adv, ua.Variant(5, ua.VariantType.UInt32))
+            assert t == t0 + 5.0 and done is False  # five steps of 1 s: the run goes on
+        return rig.refused
+
+    refused = _run(_served(tmp_path, body))
+    assert len(refused) == 5  # three out of range or NaN, one of the wrong type, one limit
+    assert any("not a number" in r for r in refused)
+    rs = RunStore(tmp_path, create=False)
+    try:
+        logged = [m for _, k, m in rs.events(1) if k == "opcua"]
+    finally:
+        rs.close()
+    assert len(logged) == 5 and all(
+        "refused write of SetPoints/WOB" in m or "WOBMax" in m for m in logged
+    )
+
+
+def test_lock_step_through_the_interface_equals_the_run_in_process(tmp_path):
+    steps = 400
+
+    async def body(rig, url):
+        await drive(url, "auto", password=PASSWORD, max_steps=steps)
+        return rig.runner.simulator
+
+    sim = _run(_served(tmp_path / "ua", body))
+    ref = make_runner("short", tmp_path / "ref")  # the same driller in process
+    ref.start()
+    for _ in range(steps):
+        ref.step()
+    assert sim.t == ref.simulator.t
+    # bit for bit: the same readings give the same setpoints give the same well
+    assert sim.hole_depth == ref.simulator.hole_depth
+    assert sim.bit_depth == ref.simulator.bit_depth
+    np.testing.assert_array_equal(sim.truth["wob"], ref.simulator.truth["wob"])
+    ref.finish()
