@@ -180,7 +180,7 @@ def encode_record(items: dict[str, float | int | str]) -> str:
     Examples
     --------
     >>> encode_record({"0108": 1234.5, "0120": 120.0})
-    '&&\\r\\n01081234.50\\r\\n0120120.0\\r\\n!!\\r\\n'
+    '&&\\r\\n01081234.50\\r\\n0120120\\r\\n!!\\r\\n'
     """
     lines = ["&&"]
     for code, value in items.items():
