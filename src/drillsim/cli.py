@@ -848,6 +848,45 @@ def scenario_schema() -> None:
     typer.echo(json.dumps(scenario_json_schema(), indent=2))
 
 
+@scenario_app.command("from-witsml")
+def scenario_from_witsml_command(
+    folder: Path = typer.Argument(..., help="A well's WITSML 1.4.1.1 tree (trajectory/ ...)."),
+    output: Path = typer.Option(
+        None, "-o", "--output", help="Write the scenario here (default: print it)."
+    ),
+    name: str = typer.Option(None, help="The scenario's name (default: the folder's)."),
+) -> None:
+    """A scenario from a real well's WITSML tree: trajectory, casings and hole, drill pipe, rig;
+    what the tree lacks comes from the defaults and is listed."""
+    import yaml
+
+    from drillsim.io.witsml_scenario import scenario_from_witsml
+    from drillsim.scenario import ScenarioError, assemble, load_scenario
+
+    if not folder.is_dir():
+        raise typer.BadParameter(f"{folder} is not a folder", param_hint="FOLDER")
+    try:
+        data, notes = scenario_from_witsml(folder, name)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc), param_hint="FOLDER") from None
+    try:
+        sc = load_scenario(data)
+        assemble(sc)
+    except (ScenarioError, ValueError) as exc:
+        console.print(f"[red]the scenario from {folder} does not validate: {exc}")
+        raise typer.Exit(1) from None
+    text = yaml.safe_dump(sc.model_dump(mode="json"), sort_keys=False)
+    header = "".join(f"# {n}\n" for n in [f"from WITSML: {folder}", *notes])
+    if output is None:
+        typer.echo(header + text)
+    else:
+        output.write_text(header + text)
+        console.print(f"wrote {output}")
+    console.print("taken from the defaults or adjusted:")
+    for n in notes:
+        console.print(f"  {n}", highlight=False)
+
+
 def _well_or_exit(source):
     """The well of a scenario (built-in name, file or loaded scenario), or a clear error and
     exit code 2."""
