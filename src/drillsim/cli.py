@@ -1089,23 +1089,32 @@ def run(
 _LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
-def _serve_opcua(scenario, store, url, clock, user, password, token, realtime, display):
-    """`drillsim serve --opcua`: the run behind an OPC UA server, until TD or Ctrl-C."""
+def _serve_opcua(scenario, store, url, clock, user, password, options):
+    """`drillsim serve --opcua`: the run behind an OPC UA server (and the display beside it,
+    on the wall clock), until TD or Ctrl-C."""
     import asyncio
     import secrets
     from urllib.parse import urlparse
 
-    if display:
-        raise typer.BadParameter(
-            "the OPC UA server runs without the web display for now: add --no-display",
-            param_hint="--opcua",
-        )
+    display, realtime, token, host, port = (
+        options["display"],
+        options["realtime"],
+        options["token"],
+        options["host"],
+        options["port"],
+    )
     if clock not in ("external", "wall"):
         raise typer.BadParameter(f"{clock!r}; use external or wall", param_hint="--clock")
+    if display and clock != "wall":
+        raise typer.BadParameter(
+            "beside the display the run keeps the display's pace: use --clock wall (or "
+            "--no-display for the lock-step clock)",
+            param_hint="--clock",
+        )
     parsed = urlparse(url)
     if parsed.scheme != "opc.tcp" or not parsed.hostname:
         raise typer.BadParameter(f"{url!r}: give opc.tcp://HOST:PORT", param_hint="--opcua")
-    if parsed.hostname not in _LOOPBACK and not (token or password):
+    if parsed.hostname not in _LOOPBACK and not password:
         raise typer.BadParameter(
             f"{parsed.hostname!r} is not a loopback address: give --opcua-password",
             param_hint="--opcua",
@@ -1127,18 +1136,57 @@ def _serve_opcua(scenario, store, url, clock, user, password, token, realtime, d
         clock=clock,
         realtime=realtime,
     )
+    web = None
+    if display:
+        import socket
+
+        import uvicorn
+
+        from drillsim.display.app import MAX_MESSAGE, create_app
+        from drillsim.display.session import LiveSession
+
+        session = LiveSession(rig.runner, speed=realtime)
+        rig.session = session
+        write_token = token or secrets.token_urlsafe(16)
+        sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            sock.bind((host, port))
+            sock.listen(2048)
+        except OSError as exc:
+            sock.close()
+            console.print(f"[red]cannot listen on {host}:{port}: {exc.strerror}; try --port")
+            raise typer.Exit(2) from None
+        web = uvicorn.Server(
+            uvicorn.Config(
+                create_app(session, write_token),
+                log_level="warning",
+                ws_max_size=16 * MAX_MESSAGE,
+            )
+        )
 
     async def main():
+        if web is not None:
+            rig.session.start()
         await rig.start()
         console.print(f"run {rig.runner.writer.run_id} of '{rig.runner.scenario.name}' in {store}")
         console.print(f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}")
         try:
-            while True:
-                await asyncio.sleep(0.5)
-                if clock == "wall" and rig.runner.summary is not None:
-                    break
+            if web is not None:
+                shown = f"[{host}]" if ":" in host else host
+                p = sock.getsockname()[1]
+                console.print(f"viewers:  http://{shown}:{p}/")
+                console.print(f"driller:  http://{shown}:{p}/?token={write_token}")
+                await web.serve(sockets=[sock])
+            else:
+                while True:
+                    await asyncio.sleep(0.5)
+                    if clock == "wall" and rig.runner.summary is not None:
+                        break
         finally:
             await rig.stop()
+            if web is not None:
+                rig.session.close()
 
     try:
         asyncio.run(main())
@@ -1229,8 +1277,8 @@ def serve(
         None,
         "--opcua",
         metavar="opc.tcp://HOST:PORT",
-        help="Serve the rig over OPC UA for an outside controller (with --no-display), e.g. "
-        "opc.tcp://127.0.0.1:4840.",
+        help="Serve the rig over OPC UA for an outside controller, e.g. "
+        "opc.tcp://127.0.0.1:4840 (beside the display with --clock wall).",
     ),
     clock: str = typer.Option(
         "external",
@@ -1276,9 +1324,13 @@ def serve(
             clock,
             opcua_user,
             opcua_password,
-            token,
-            None if max_speed else realtime,
-            display,
+            {
+                "display": display,
+                "realtime": None if max_speed else realtime,
+                "token": token,
+                "host": host,
+                "port": port,
+            },
         )
         return
     wits_at = None

@@ -52,6 +52,8 @@ from drillsim.interface import Measurements, RigState, SetpointError, Setpoints
 __all__ = ["NAMESPACE", "READINGS", "SETPOINTS", "NodeController", "RigServer"]
 
 NAMESPACE = "urn:drillsim:rig"
+#: Beside a display, the longest wall time between two publications of the readings [s].
+PUBLISH_EVERY = 0.05
 
 
 @dataclass(frozen=True)
@@ -195,6 +197,10 @@ class RigServer:
         Pace of the ``wall`` clock [x real time]; as fast as it goes if None.
     scenario_text : str
         The scenario as YAML (served in ``Simulation/Scenario``).
+    session : LiveSession, optional
+        A rig display's session drilling the same runner in its own thread (``wall`` clock):
+        the server then publishes the readings it steps (at most :data:`PUBLISH_EVERY` apart)
+        and hands its store writes to that thread.
     """
 
     def __init__(
@@ -207,9 +213,13 @@ class RigServer:
         clock="external",
         realtime=None,
         scenario_text="",
+        session=None,
     ):
         if clock not in ("external", "wall"):
             raise ValueError(f"clock must be 'external' or 'wall'; got {clock!r}")
+        if session is not None and clock != "wall":
+            raise ValueError("beside a display the clock is the display's: clock='wall'")
+        self.session = session
         self.runner = runner
         self.url = url
         self.clock = clock
@@ -320,15 +330,29 @@ class RigServer:
         service = srv.iserver.attribute_service
         self._write_through = service.write
         service.write = self._checked_write
-        m = self.runner.start()
-        self._epoch = datetime.fromisoformat(
-            self.runner.store.run(self.runner.writer.run_id)["started_utc"].replace("Z", "+00:00")
-        )
-        self.runner.observe_events(self._on_event)
         self._events = 0
+        self._last_event = ""
+        if self.session is None:
+            m = self.runner.start()
+        else:  # the display's thread started the run and steps it
+            self.session.wait_started()
+            m = self.runner.measurements
+        from drillsim.store import RunStore
+
+        store = RunStore(self.runner.store.folder, create=False)  # this thread's own reader
+        try:
+            started = store.run(self.runner.writer.run_id)["started_utc"]
+        finally:
+            store.close()
+        self._epoch = datetime.fromisoformat(started.replace("Z", "+00:00"))
+        self.runner.observe_events(self._on_event)
         await self._publish(m)
         await srv.start()
-        if self.clock == "wall":
+        if self.session is not None:
+            self._loop = asyncio.get_running_loop()
+            self._published = 0.0
+            self.runner.observe(self._on_frame)
+        elif self.clock == "wall":
             self._task = asyncio.create_task(self._wall())
 
     async def _variable(
@@ -353,9 +377,28 @@ class RigServer:
         task = getattr(self, "_task", None)
         if task is not None:
             task.cancel()
-        if self.runner.summary is None and self.runner.writer is not None:
+        if self.session is None and self.runner.summary is None and self.runner.writer is not None:
             self.runner.finish("finished" if self.runner.done else "stopped")
         await self.server.stop()
+
+    def _on_frame(self, frame) -> None:
+        """Beside a display (its thread): publish the readings, at most every
+        :data:`PUBLISH_EVERY` of wall time (and every survey)."""
+        now = time.perf_counter()
+        if (
+            frame.measurements.surveys
+            or now - self._published >= PUBLISH_EVERY
+            or (frame.measurements.done)
+        ):
+            self._published = now
+            asyncio.run_coroutine_threadsafe(self._publish(frame.measurements), self._loop)
+
+    def _log(self, t: float, msg: str) -> None:
+        """A refusal into the store, from the thread that writes it."""
+        if self.session is None:
+            self.runner.record_event(t, "opcua", msg)
+        else:
+            self.session.call_soon(lambda: self.runner.record_event(t, "opcua", msg))
 
     # -- writes ------------------------------------------------------------------------------
     async def _checked_write(self, params: ua.WriteParameters, user=None):
@@ -370,7 +413,7 @@ class RigServer:
                     who = getattr(user, "name", None) or "anonymous"
                     msg = f"refused write of {key} = {wv.Value.Value.Value!r} by {who}: {reason}"
                     self.refused.append(msg)
-                    self.runner.record_event(self.runner.simulator.t, "opcua", msg)
+                    self._log(self.runner.simulator.t, msg)
                     results[i] = ua.StatusCode(code)
                     continue
             keep.append((i, wv))

@@ -257,15 +257,20 @@ class Runner:
 
     def set_limits(self, **limits) -> None:
         """Clip the setpoints from the next step on: ``wob_max`` [N], ``rpm_max`` [rev/min],
-        ``flow_max`` [m^3/s], ``rop_max`` [m/s], ``block_speed_max`` [m/s]; None lifts one."""
+        ``flow_max`` [m^3/s], ``rop_max`` [m/s], ``block_speed_max`` [m/s]; None lifts one.
+
+        The limits are replaced as a whole (copy on write), so another thread -- an OPC UA
+        server beside a running display -- may set them while the run steps."""
+        new = dict(self._limits)
         for name, value in limits.items():
             if name not in _LIMIT_FIELDS:
                 raise ValueError(f"unknown limit {name!r}; limits: {', '.join(_LIMIT_FIELDS)}")
             if value is None:
-                self._limits.pop(name, None)
+                new.pop(name, None)
                 continue
             Setpoints().replace(**{_LIMIT_FIELDS[name]: value})  # in the setpoint's range
-            self._limits[name] = float(value)
+            new[name] = float(value)
+        self._limits = new
 
     # -- running --------------------------------------------------------------------------------
     def start(self) -> Measurements:

@@ -398,6 +398,17 @@ class LiveSession:
         self._wake.set()
         return fut
 
+    def call_soon(self, fn) -> concurrent.futures.Future:
+        """Run ``fn()`` in the simulation thread between two steps (for another server beside
+        the display, whose writes to the store must come from that thread)."""
+        fut: concurrent.futures.Future = concurrent.futures.Future()
+        if self.ended:
+            fut.set_exception(OperatorError(f"the run has ended ({self.state})", 409))
+            return fut
+        self._commands.append(_Command(fn, fut))
+        self._wake.set()
+        return fut
+
     def _prepare(self, what: str, values: dict):
         r = self.runner
         ctl = r.controller
