@@ -436,31 +436,11 @@ class Runner:
         return sp
 
 
-def run_scenario(
-    scenario,
-    store_dir="drillsim-runs",
-    *,
-    controller=None,
-    realtime=None,
-    progress=None,
-    steering: str = "auto",
-    driller: str | None = None,
-    mitigation: bool | None = None,
-    warm_start: int | None = None,
-) -> RunResult:
-    """Drill a scenario to TD with a controller (:func:`make_runner`, then
-    :meth:`Runner.run`); the parameters are :func:`make_runner`'s."""
-    return make_runner(
-        scenario,
-        store_dir,
-        controller=controller,
-        realtime=realtime,
-        progress=progress,
-        steering=steering,
-        driller=driller,
-        mitigation=mitigation,
-        warm_start=warm_start,
-    ).run()
+def run_scenario(scenario, store_dir="drillsim-runs", **options) -> RunResult:
+    """Drill a scenario to TD with a controller: :func:`make_runner` (its parameters and
+    keyword options: ``controller``, ``realtime``, ``progress``, ``steering``, ``driller``,
+    ``mitigation``, ``warm_start``), then :meth:`Runner.run`."""
+    return make_runner(scenario, store_dir, **options).run()
 
 
 def make_runner(

@@ -20,16 +20,8 @@ TOKEN = "test-token-0123"
 AUTH = {"Authorization": f"Bearer {TOKEN}"}
 
 
-def until(cond, timeout=60.0):
-    t0 = time.perf_counter()
-    while not cond():
-        if time.perf_counter() - t0 > timeout:
-            raise AssertionError("condition not met in time")
-        time.sleep(0.02)
-
-
 @pytest.fixture(scope="module")
-def served(tmp_path_factory):
+def served(tmp_path_factory, until):
     store = tmp_path_factory.mktemp("display-app")
     s = LiveSession(make_runner("short", store), speed=400.0)
     s.start()
@@ -49,7 +41,7 @@ def test_page_and_static_files_are_served(served):
     assert client.get("/static/vendor/LICENSE-uPlot").status_code == 200
 
 
-def test_reading_endpoints(served):
+def test_reading_endpoints(served, until):
     s, client, _ = served
     meta = client.get("/api/meta").json()
     assert meta["mode"] == "live" and meta["writable"] is True
@@ -93,7 +85,7 @@ def test_writes_need_the_token(served, headers, status):
     assert s.runner.controller.limits == before
 
 
-def test_every_write_with_the_token(served):
+def test_every_write_with_the_token(served, until):
     s, client, store = served
     ctl = s.runner.controller
     ok = client.post("/api/limits", json={"wob_max": "45 kN"}, headers=AUTH).json()
@@ -190,7 +182,7 @@ def test_websocket_history_then_frames_and_bad_messages_are_answered(served):
     assert s.state in ("running", "paused", "finished")
 
 
-def test_a_viewer_that_leaves_mid_stream_does_not_stop_the_run(served):
+def test_a_viewer_that_leaves_mid_stream_does_not_stop_the_run(served, until):
     s, client, _ = served
     for _ in range(3):
         with client.websocket_connect("/ws") as ws:
@@ -213,7 +205,7 @@ def test_no_token_means_no_writes(tmp_path):
         s.close()
 
 
-def test_replay_is_read_only_and_each_viewer_plays_its_own(tmp_path):
+def test_replay_is_read_only_and_each_viewer_plays_its_own(tmp_path, until):
     s = LiveSession(make_runner("short", tmp_path), speed=None)
     s.start()
     s.wait_started()

@@ -21,16 +21,8 @@ from drillsim.runner import make_runner
 from drillsim.store import RunStore
 
 
-def until(cond, timeout=60.0):
-    t0 = time.perf_counter()
-    while not cond():
-        if time.perf_counter() - t0 > timeout:
-            raise AssertionError("condition not met in time")
-        time.sleep(0.02)
-
-
 @pytest.fixture(scope="module")
-def live(tmp_path_factory):
+def live(tmp_path_factory, until):
     store = tmp_path_factory.mktemp("display-store")
     s = LiveSession(make_runner("short", store), speed=400.0)
     s.start()
@@ -103,7 +95,7 @@ def test_every_screen_has_its_data(live):
     assert live.meta()["plan"]["targets"]
 
 
-def test_a_limit_change_reaches_the_setpoint_and_the_store(live):
+def test_a_limit_change_reaches_the_setpoint_and_the_store(live, until):
     store_dir = live.runner.store.folder
     fut = live.submit("limits", {"wob_max": "40 kN"})
     result = fut.result(30)
@@ -155,7 +147,7 @@ def test_a_refused_change_says_why_and_changes_nothing(live, what, values, match
     assert not [e for e in live.events()[n_events:] if e["kind"] == "operator"]
 
 
-def test_a_roadmap_edit_is_the_step_in_force_for_plant_and_driller(live):
+def test_a_roadmap_edit_is_the_step_in_force_for_plant_and_driller(live, until):
     md = live.runner.simulator.hole_depth
     old = live.runner.scenario.roadmap_at(md)
     result = live.submit("roadmap", {"rop_max": "30 m/h"}).result(30)
@@ -167,7 +159,7 @@ def test_a_roadmap_edit_is_the_step_in_force_for_plant_and_driller(live):
     live.submit("roadmap", {"rop_max": old.rop_max}).result(30)
 
 
-def test_pause_holds_the_clock_and_resume_goes_on(live):
+def test_pause_holds_the_clock_and_resume_goes_on(live, until):
     live.submit("pause", {}).result(30)
     t0 = live.runner.simulator.t
     time.sleep(0.3)
@@ -188,7 +180,7 @@ def test_mitigation_and_optimiser_switch(live):
     assert ctl.optimise is True
 
 
-def test_history_comes_from_the_store(live):
+def test_history_comes_from_the_store(live, until):
     until(lambda: len(live.history(50)["rows"]) > 10)
     rows = live.history(50)["rows"]
     assert len(rows) <= 60
@@ -196,7 +188,7 @@ def test_history_comes_from_the_store(live):
     assert np.all(np.diff(t) > 0)
 
 
-def test_stop_and_replay(tmp_path):
+def test_stop_and_replay(tmp_path, until):
     s = LiveSession(make_runner("short", tmp_path), speed=None)
     s.start()
     s.wait_started()
