@@ -421,17 +421,20 @@ class RoadmapStep(_Model):
     autodriller's limiter setpoints (ROP, surface torque, motor differential pressure).
     """
 
-    from_md: Length = Field(ge=0.0)
-    wob: Force = Field(gt=0.0)
+    # upper bounds: what a setpoint may carry (drillsim.interface.Setpoints) and the driller's
+    # limits (DrillerLimits) -- beyond them a value is a slip of unit, refused here rather
+    # than failing the run at its first step
+    from_md: Length = Field(ge=0.0, le=MAX_DEPTH)
+    wob: Force = Field(gt=0.0, le=2.0e6)
     rpm: RotarySpeed = Field(ge=0.0, le=400.0)
-    flow_rate: FlowRate = Field(gt=0.0)
-    wob_min: Force | None = Field(None, ge=0.0)
-    wob_max: Force | None = Field(None, gt=0.0)
+    flow_rate: FlowRate = Field(gt=0.0, le=1.0)
+    wob_min: Force | None = Field(None, ge=0.0, le=2.0e6)
+    wob_max: Force | None = Field(None, gt=0.0, le=2.0e6)
     rpm_min: RotarySpeed | None = Field(None, ge=0.0, le=400.0)
     rpm_max: RotarySpeed | None = Field(None, gt=0.0, le=400.0)
-    rop_max: Rop | None = Field(None, gt=0.0)
-    torque_max: Torque | None = Field(None, gt=0.0)
-    dp_max: Pressure | None = Field(None, gt=0.0)
+    rop_max: Rop | None = Field(None, gt=0.0, le=0.5)
+    torque_max: Torque | None = Field(None, gt=0.0, le=2.0e5)
+    dp_max: Pressure | None = Field(None, gt=0.0, le=5.0e7)
 
     @model_validator(mode="after")
     def _bounds(self):
