@@ -193,6 +193,7 @@ def test_stop_and_replay(tmp_path, until):
     s.start()
     s.wait_started()
     until(lambda: s.runner.simulator.hole_depth > 1205.0)
+    s.submit("limits", {"rpm_max": "140 rpm"}).result(30)
     s.submit("stop", {}).result(30)
     s.join(30)
     assert s.state == "stopped"
@@ -201,8 +202,17 @@ def test_stop_and_replay(tmp_path, until):
         info = store.run(s.run_id)
         assert info["state"] == "stopped"
         assert info["summary"]["final_md_m"] > 1205.0
+        from drillsim.report import write_report
+
+        html = write_report(store, s.run_id, tmp_path / "report.html").read_text()
     finally:
         store.close()
+    # the end-of-well report lists what the driller changed, with its MD
+    section = html.split("<h2>Operator changes</h2>", 1)[1].split("<h2>", 1)[0]
+    assert "limit rpm_max [rev/min]: none -&gt; 140 at" in section or (
+        "limit rpm_max [rev/min]: none -> 140 at" in section
+    )
+    assert "run: running -&gt; stopped" in section or "run: running -> stopped" in section
     with pytest.raises(OperatorError, match="has ended"):
         s.submit("pause", {})
     r = ReplaySession(tmp_path, s.run_id)
