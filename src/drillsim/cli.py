@@ -958,13 +958,20 @@ def run(
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
+    import sqlite3
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from drillsim.runner import run_scenario
+    from drillsim.store import RunStore, StoreError
 
     sc = _load_or_exit(scenario)
     _well_or_exit(sc)  # a well that cannot be drilled is refused before anything is written
+    try:
+        RunStore(store).close()  # a store that cannot be opened is said before the run
+    except StoreError as exc:
+        console.print(f"[red]{exc}")
+        raise typer.Exit(2) from None
     with Progress(
         TextColumn("[bold]{task.description}"),
         BarColumn(),
@@ -1038,6 +1045,13 @@ def run(
         except KeyboardInterrupt:
             bar.stop()
             _interrupted(store, "the run")
+        except (StoreError, sqlite3.Error) as exc:
+            bar.stop()
+            console.print(
+                f"[red]the run store in {store} failed: {exc}. What was committed before it is "
+                "kept ('drillsim runs' lists the run)."
+            )
+            raise typer.Exit(1) from None
         finally:
             signal.signal(signal.SIGINT, previous)
     summ = result.summary
@@ -1517,11 +1531,11 @@ def _interrupted(store, what: str):
 
 def _open_store(store):
     """An existing run store, or a clear error and exit code 2 (never a new, empty one)."""
-    from drillsim.store import RunStore
+    from drillsim.store import RunStore, StoreError
 
     try:
         return RunStore(store, create=False)
-    except FileNotFoundError as exc:
+    except (FileNotFoundError, StoreError) as exc:
         Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
         raise typer.Exit(2) from None
 

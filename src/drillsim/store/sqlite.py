@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["COMMIT_EVERY", "RunStore", "RunWriter"]
+__all__ = ["COMMIT_EVERY", "RunStore", "RunWriter", "StoreError"]
 
 #: Wall time between two commits of a running writer [s]: what a kill can lose at most.
 COMMIT_EVERY = 0.25
@@ -59,6 +59,10 @@ CREATE TABLE IF NOT EXISTS optimiser (
 """
 
 
+class StoreError(RuntimeError):
+    """A run store that cannot be opened or written: the folder, and why."""
+
+
 def _utc_now() -> str:
     return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
 
@@ -94,12 +98,17 @@ class RunStore:
                 f"no run store in {self.folder} (no {self.FILE}); 'drillsim run' makes one, "
                 "--store names the folder"
             )
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.db = sqlite3.connect(self.path, timeout=30.0)
-        self.db.execute("PRAGMA journal_mode=WAL")
-        self.db.execute("PRAGMA synchronous=NORMAL")
-        self.db.executescript(_SCHEMA)
-        self.db.commit()
+        if self.folder.exists() and not self.folder.is_dir():
+            raise StoreError(f"the run store {self.folder} is a file, not a folder (--store)")
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            self.db = sqlite3.connect(self.path, timeout=30.0)
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=NORMAL")
+            self.db.executescript(_SCHEMA)
+            self.db.commit()
+        except (OSError, sqlite3.Error) as exc:
+            raise StoreError(f"cannot open the run store in {self.folder}: {exc}") from None
 
     def close(self):
         self.db.close()

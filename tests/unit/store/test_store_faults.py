@@ -1,0 +1,106 @@
+"""Store faults: a store that is a file, a full disk, two processes writing one store, a reader
+while a run writes. A clear error or correct concurrent behaviour, and the store passes
+``PRAGMA integrity_check`` afterwards."""
+
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+from typer.testing import CliRunner
+
+from drillsim.cli import app
+from drillsim.io.exports import export_log
+from drillsim.runner import make_runner
+from drillsim.store import RunStore, StoreError
+
+
+def test_a_store_that_is_a_file_is_a_clear_error(tmp_path):
+    path = tmp_path / "not-a-folder"
+    path.write_text("x")
+    with pytest.raises(StoreError, match="is a file, not a folder"):
+        RunStore(path)
+    res = CliRunner().invoke(app, ["run", "short", "--no-exports", "--store", str(path)])
+    assert res.exit_code == 2 and "is a file, not a folder" in " ".join(res.output.split())
+    res = CliRunner().invoke(app, ["runs", "--store", str(path)])
+    assert res.exit_code == 2
+
+
+def test_a_full_disk_stops_the_run_and_keeps_what_was_committed(tmp_path):
+    r = make_runner("short", tmp_path)
+    r.start()
+    for _ in range(300):
+        r.step()
+    r.writer.commit()
+    db = r.store.db
+    pages = db.execute("PRAGMA page_count").fetchone()[0]
+    db.execute(f"PRAGMA max_page_count = {pages + 2}")  # the disk fills a few pages on
+    with pytest.raises(sqlite3.OperationalError, match="full"):
+        for _ in range(20_000):
+            r.step()
+            r.writer.commit()
+    r.store.close()
+    rs = RunStore(tmp_path, create=False)
+    try:
+        assert rs.integrity_ok()
+        log = rs.log(1)
+        assert len(log) >= 300  # the committed samples are all there
+        assert log.index.is_monotonic_increasing
+        assert rs.runs()[0]["state"] in ("running", "interrupted")
+    finally:
+        rs.close()
+
+
+def _run_in_process(store):
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "drillsim.cli",
+            "run",
+            "short",
+            "--no-exports",
+            "--store",
+            str(store),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def test_two_processes_writing_one_store_and_a_reader_beside_them(tmp_path):
+    procs = [_run_in_process(tmp_path), _run_in_process(tmp_path)]
+    t0 = time.perf_counter()
+    sizes = []
+    while any(p.poll() is None for p in procs):  # read while they write
+        assert time.perf_counter() - t0 < 300
+        try:
+            rs = RunStore(tmp_path, create=False)
+        except FileNotFoundError:
+            time.sleep(0.1)
+            continue
+        try:
+            runs = rs.runs()
+            if runs:
+                sizes.append(len(rs.log(runs[0]["run_id"])))
+                export_log(rs, runs[0]["run_id"], "csv", tmp_path / "during.csv")
+        finally:
+            rs.close()
+        time.sleep(0.3)
+    for p in procs:
+        err = p.stderr.read()
+        p.stderr.close()
+        assert p.returncode == 0, err
+    assert sizes == sorted(sizes) and len(sizes) >= 2  # the log only grows under the reader
+    rs = RunStore(tmp_path, create=False)
+    try:
+        runs = rs.runs()
+        assert [r["state"] for r in runs] == ["finished", "finished"]
+        assert rs.integrity_ok()
+        a, b = rs.log(runs[0]["run_id"]), rs.log(runs[1]["run_id"])
+        # the same scenario and seed in two processes at once: the same log
+        assert a.equals(b)
+    finally:
+        rs.close()
