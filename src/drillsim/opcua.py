@@ -48,6 +48,7 @@ from asyncua import Server, ua
 from asyncua.crypto.permission_rules import PermissionRuleset, User, UserRole
 
 from drillsim.interface import Measurements, RigState, SetpointError, Setpoints
+from drillsim.runner import SETPOINT_LIMITS
 
 __all__ = ["NAMESPACE", "READINGS", "SETPOINTS", "NodeController", "RigServer"]
 
@@ -108,15 +109,6 @@ LIMITS = (
     ("ROPMax", "rop_max", "m/s", "MTS"),
     ("HookVelocityMax", "block_speed_max", "m/s", "MTS"),
 )
-
-
-_LIMIT_FIELD = {
-    "wob_max": "wob",
-    "rpm_max": "rpm",
-    "flow_max": "flow_rate",
-    "rop_max": "rop_max",
-    "block_speed_max": "block_speed",
-}
 
 
 def _unit_id(code: str) -> int:
@@ -460,7 +452,7 @@ class RigServer:
             lim = next(lim for n, lim, _, _ in LIMITS if n == name)
             if value > 0:
                 try:
-                    Setpoints().replace(**{_LIMIT_FIELD[lim]: float(value)})
+                    Setpoints().replace(**{SETPOINT_LIMITS[lim]: float(value)})
                 except SetpointError as exc:
                     return out_of_range, str(exc)
             return None

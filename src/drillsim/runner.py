@@ -46,11 +46,11 @@ from drillsim.interface import (
 from drillsim.scenario import Scenario, assemble, load_scenario, scenario_yaml
 from drillsim.store import RunStore
 
-__all__ = ["Frame", "RunResult", "Runner", "make_runner", "run_scenario"]
+__all__ = ["SETPOINT_LIMITS", "Frame", "RunResult", "Runner", "make_runner", "run_scenario"]
 
 _CLIP_BITS = {"rpm": 1, "wob": 2, "flow": 4, "rop": 8, "torque": 16}
 #: Setpoint limits :meth:`Runner.set_limits` takes, and the setpoint field each clips.
-_LIMIT_FIELDS = {
+SETPOINT_LIMITS = {
     "wob_max": "wob",
     "rpm_max": "rpm",
     "flow_max": "flow_rate",
@@ -263,12 +263,12 @@ class Runner:
         server beside a running display -- may set them while the run steps."""
         new = dict(self._limits)
         for name, value in limits.items():
-            if name not in _LIMIT_FIELDS:
-                raise ValueError(f"unknown limit {name!r}; limits: {', '.join(_LIMIT_FIELDS)}")
+            if name not in SETPOINT_LIMITS:
+                raise ValueError(f"unknown limit {name!r}; limits: {', '.join(SETPOINT_LIMITS)}")
             if value is None:
                 new.pop(name, None)
                 continue
-            Setpoints().replace(**{_LIMIT_FIELDS[name]: value})  # in the setpoint's range
+            Setpoints().replace(**{SETPOINT_LIMITS[name]: value})  # in the setpoint's range
             new[name] = float(value)
         self._limits = new
 
@@ -427,7 +427,7 @@ class Runner:
         if self._limits:
             changes = {}
             for name, value in self._limits.items():
-                f = _LIMIT_FIELDS[name]
+                f = SETPOINT_LIMITS[name]
                 current = getattr(sp, f)
                 if current is not None and current > value:
                     changes[f] = value

@@ -34,6 +34,7 @@ from drillsim.display.session import (
     LiveSession,
     OperatorError,
     ReplaySession,
+    _clean,
     unit_table,
 )
 
@@ -62,7 +63,6 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
     """The display's ASGI app for a session; ``token`` guards the writes (None: no writes)."""
 
     viewers: set[asyncio.Queue] = set()
-    stats = {"frames": 0, "viewers_max": 0}
     map_cache: dict = {}
 
     @contextlib.asynccontextmanager
@@ -80,7 +80,6 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
 
     app = FastAPI(title="drillsim rig display", lifespan=lifespan, docs_url="/api/docs")
     app.state.session = session
-    app.state.stats = stats
     static = _static_dir()
     app.mount("/static", StaticFiles(directory=static), name="static")
 
@@ -109,7 +108,6 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
             n_events, n_surveys = len(events), len(surveys)
             snap["sent"] = time.time()
             text = json.dumps(snap, allow_nan=False)
-            stats["frames"] += 1
             for q in list(viewers):
                 if q.full():
                     with contextlib.suppress(asyncio.QueueEmpty):
@@ -207,7 +205,7 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
             return _refuse(exc)
         except TimeoutError:
             return _refuse(OperatorError("the run did not take the change in 30 s", 503))
-        return {"accepted": True, "result": _jsonable(result)}
+        return {"accepted": True, "result": _clean(result)}
 
     @app.post("/api/limits")
     async def limits(request: Request):
@@ -256,7 +254,6 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
         history = await run_in_threadpool(session.history, 4000)
         await _send_history(websocket, history)
         viewers.add(q)
-        stats["viewers_max"] = max(stats["viewers_max"], len(viewers))
 
         async def sender():
             while True:
@@ -412,12 +409,6 @@ def _replay_command(player: dict, msg: dict) -> dict:
 
 def _refuse(exc: OperatorError):
     return JSONResponse({"accepted": False, "reason": exc.reason}, status_code=exc.status)
-
-
-def _jsonable(v):
-    from drillsim.display.session import _clean
-
-    return _clean(v)
 
 
 def _sss_map(session: LiveSession, md: float, box) -> dict:

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillsim import units
+from drillsim.automation.roadmap import LIMIT_FIELDS
 from drillsim.interface import CHANNELS, RigState
 from drillsim.runner import Frame, Runner
 from drillsim.store import RunStore
@@ -369,7 +370,7 @@ class LiveSession:
             ],
             "plan": self.plan.json(),
             "limits": {
-                "driller": list(_limit_fields()),
+                "driller": list(LIMIT_FIELDS),
                 "roadmap": list(_ROADMAP_FIELDS),
             },
         }
@@ -418,10 +419,10 @@ class LiveSession:
             from drillsim.scenario.loader import format_errors
             from drillsim.scenario.schema import DrillerLimits
 
-            unknown = set(values) - set(_limit_fields())
+            unknown = set(values) - set(LIMIT_FIELDS)
             if unknown:
                 raise OperatorError(
-                    f"unknown limit {sorted(unknown)[0]!r}; limits: {', '.join(_limit_fields())}"
+                    f"unknown limit {sorted(unknown)[0]!r}; limits: {', '.join(LIMIT_FIELDS)}"
                 )
             if hasattr(ctl, "set_limits"):
                 current = ctl.limits.model_dump()
@@ -506,7 +507,7 @@ class LiveSession:
         return {"what": what, "old": old, "new": new, "t": sim.t, "md": sim.hole_depth}
 
     def _runner_limits(self) -> dict:
-        out = dict.fromkeys(_limit_fields())
+        out = dict.fromkeys(LIMIT_FIELDS)
         lim = self.runner.limits
         for name in ("wob_max", "rpm_max", "rop_max"):
             out[name] = lim.get(name)
@@ -527,7 +528,7 @@ class LiveSession:
         changed = {k: (old[k], new[k]) for k in values if old[k] != new[k]}
         out = []
         for k, (a, b) in changed.items():
-            out.append(self._record(f"limit {k} [{_LIMIT_UNITS[k]}]", a, b))
+            out.append(self._record(f"limit {k} [{LIMIT_FIELDS[k]}]", a, b))
         return {"what": "limits", "changes": out, "limits": new}
 
     def _apply_roadmap(self, values: dict) -> dict:
@@ -585,7 +586,7 @@ class LiveSession:
                 cmd.future.set_exception(exc)
             except Exception as exc:  # a schema rule met only when applied: refused, run goes on
                 cmd.future.set_exception(OperatorError(str(exc)))
-            self._make_snapshot(force=True)
+            self._make_snapshot()
 
     def _loop(self) -> None:
         r = self.runner
@@ -595,7 +596,7 @@ class LiveSession:
             self.run_id = r.writer.run_id
             self.state = "paused" if self.paused else "running"
             self._anchor()
-            self._make_snapshot(force=True)
+            self._make_snapshot()
             step = r.step
             while True:
                 if self._commands:
@@ -628,7 +629,7 @@ class LiveSession:
                 r.finish(state if state != "failed" else "interrupted")
             finally:
                 self.state = state
-                self._make_snapshot(force=True)
+                self._make_snapshot()
                 # a change queued as the run ended is refused, not left waiting
                 while self._commands:
                     cmd = self._commands.popleft()
@@ -667,7 +668,7 @@ class LiveSession:
             }
         )
 
-    def _make_snapshot(self, force: bool = False) -> None:
+    def _make_snapshot(self) -> None:
         self._snap_wall = time.perf_counter()
         r = self.runner
         sim = r.simulator
@@ -1022,31 +1023,7 @@ def _store_rows(store: RunStore, run_id: int, points: int) -> list:
     return out
 
 
-def _limit_fields():
-    from drillsim.automation.roadmap import LIMIT_FIELDS
-
-    return LIMIT_FIELDS
-
-
-_LIMIT_UNITS = {
-    "wob_max": "N",
-    "rpm_max": "rev/min",
-    "rop_max": "m/s",
-    "torque_max": "N.m",
-    "dp_max": "Pa",
-}
-_ROADMAP_FIELDS = (
-    "wob",
-    "rpm",
-    "flow_rate",
-    "wob_min",
-    "wob_max",
-    "rpm_min",
-    "rpm_max",
-    "rop_max",
-    "torque_max",
-    "dp_max",
-)
+#: The roadmap fields the driller edits at the hole depth, and their SI units.
 _ROADMAP_UNITS = {
     "wob": "N",
     "rpm": "rev/min",
@@ -1059,6 +1036,7 @@ _ROADMAP_UNITS = {
     "torque_max": "N.m",
     "dp_max": "Pa",
 }
+_ROADMAP_FIELDS = tuple(_ROADMAP_UNITS)
 
 
 def _show(v) -> str:
