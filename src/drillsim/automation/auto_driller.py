@@ -295,9 +295,7 @@ class AutoDriller:
             per_wob = (m.surface_torque - t_off) / m.wob
             road = self.roadmap_at(m.hole_depth)
             for n in np.linspace(max(win.rpm_lo - 20.0, 1.0), win.rpm_hi + 20.0, 13):
-                t_lim = _TORQUE_SHARE * self._top_drive.torque_limit(float(n))
-                if road.torque_max is not None:
-                    t_lim = min(t_lim, road.torque_max)
+                t_lim = self._torque_setpoint(float(n), road)
                 envelope.append([float(n), max((t_lim - t_off) / per_wob, 0.0)])
         formation = self.formation
         return {
@@ -620,10 +618,7 @@ class AutoDriller:
             return None
         _, wob_hi, _, _ = box
         wob_hi_road = road.wob_max if road.wob_max is not None else math.inf
-        # 95 % of the drive's continuous torque at this speed (its torque-speed envelope)
-        torque_sp = _TORQUE_SHARE * self._top_drive.torque_limit(rpm_cmd)
-        if road.torque_max is not None:
-            torque_sp = min(torque_sp, road.torque_max)
+        torque_sp = self._torque_setpoint(rpm_cmd, road)
         dp_sp = road.dp_max
         if self._motor and dp_sp is None:
             dp_sp = sc.drill_string.bha.max_dp
@@ -676,6 +671,12 @@ class AutoDriller:
         held = self.block.active not in ("wob", "none") and m.rig_state == RigState.ROTATING
         self._held.add(m.wob if held else None)
         return block
+
+    def _torque_setpoint(self, rpm: float, road) -> float:
+        """The torque limiter's setpoint at a speed [N.m]: 95 % of the drive's continuous
+        torque there (its torque-speed envelope), under the roadmap's ``torque_max``."""
+        torque = _TORQUE_SHARE * self._top_drive.torque_limit(rpm)
+        return torque if road.torque_max is None else min(torque, road.torque_max)
 
     def _torque_envelope(self, m: Measurements) -> None:
         """Keep RPM where the top drive has the torque to drill (constant power above base).

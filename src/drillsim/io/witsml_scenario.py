@@ -40,7 +40,8 @@ def _files(folder: Path, kind: str) -> list[Path]:
 
 
 def _value(el, tag):
-    """A measure's value in SI (its ``uom`` m, N, N.m, Pa, W as Volve writes), or None."""
+    """A measure's value in SI, by its ``uom`` through the units layer (the units the WITSML
+    log reader knows), or None for a missing, unknown (-9999) or unconvertible one."""
     child = el.find(_NS + tag)
     if child is None or child.text is None or not child.text.strip():
         return None
@@ -51,11 +52,12 @@ def _value(el, tag):
     if v <= -9999.0 + 1e-6 or not math.isfinite(v):  # Volve's "unknown"
         return None
     uom = (child.get("uom") or "").strip()
-    if uom in ("", "m", "N", "N.m", "Pa", "W", "m/s", "kg/m3", "s"):
+    if uom in ("", "W"):  # W: power, already SI (the log reader's table has no power)
         return v
     from drillsim import units
+    from drillsim.io.witsml import _LOG_KIND_BY_UNIT
 
-    kind = {"ft": "length", "in": "length", "klbf": "force", "psi": "pressure"}.get(uom)
+    kind = _LOG_KIND_BY_UNIT.get(uom)  # the units the WITSML log reader knows
     return float(units.to_si(v, uom, kind)) if kind else None
 
 
