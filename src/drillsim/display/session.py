@@ -222,22 +222,19 @@ class _Plan:
         }
 
     def to_plan(self, p) -> tuple[float, float, float]:
-        """Distance to the nearest plan point [m], its direction from the bit as (high side
-        up, right) angle [deg] seen along the hole, and its MD [m]."""
+        """Distance to the nearest plan point [m], its direction from the bit across the hole
+        as a toolface [deg] (from the high side, or from north near vertical, clockwise seen
+        down the hole: :func:`drillsim.directional.toolface.toolface_frame`), and its MD [m]."""
+        from drillsim.directional.toolface import toolface_frame
+
         d = self.pos - np.asarray(p)
         i = int(np.argmin(np.einsum("ij,ij->i", d, d)))
         v = d[i]
-        dist = float(np.linalg.norm(v))
-        # direction in the plane across the hole: up (towards less TVD) and right
         i2 = min(i + 1, len(self.md) - 1)
-        i1 = max(i2 - 1, 0)
-        t = self.pos[i2] - self.pos[i1]
-        t = t / (np.linalg.norm(t) or 1.0)
-        up = np.array([0.0, 0.0, -1.0]) - t * (-t[2])
-        up = up / (np.linalg.norm(up) or 1.0) if np.linalg.norm(up) > 1e-6 else np.array([1, 0, 0])
-        right = np.cross(t, up) * -1.0
-        ang = math.degrees(math.atan2(v @ right, v @ up)) % 360.0
-        return dist, ang, float(self.md[i])
+        t = self.pos[i2] - self.pos[max(i2 - 1, 0)]
+        ref, right = toolface_frame(t / (np.linalg.norm(t) or 1.0))
+        ang = math.degrees(math.atan2(v @ right, v @ ref)) % 360.0
+        return float(np.linalg.norm(v)), ang, float(self.md[i])
 
     def next_target(self, hole_depth: float, position):
         """The first target still ahead of the bit (by its distance along the plan)."""

@@ -222,3 +222,19 @@ def test_stop_and_replay(tmp_path, until):
     rows = r.rows(0.0, r.duration, points=100)
     assert 0 < len(rows) <= 101
     assert r.history(until=0.0)["rows"] == r.rows(t1=0.0)
+
+
+def test_the_direction_to_the_plan_is_a_toolface_across_the_hole():
+    from drillsim.display.session import _Plan
+
+    # a horizontal plan heading north at 1,000 m TVD (N, E, TVD): facing down the hole, high
+    # side is up and the right hand points east -- the toolface convention
+    plan = _Plan.__new__(_Plan)
+    plan.md = np.arange(0.0, 101.0)
+    plan.pos = np.column_stack([plan.md, np.zeros(101), np.full(101, 1000.0)])
+    dist, direction, md = plan.to_plan([50.0, -5.0, 1000.0])  # 5 m west of the plan
+    assert (dist, md) == (5.0, 50.0)
+    assert direction == pytest.approx(90.0)  # the plan is to the right (east)
+    assert plan.to_plan([50.0, 0.0, 1010.0])[1] == pytest.approx(0.0)  # below it: high side
+    assert plan.to_plan([50.0, 0.0, 990.0])[1] == pytest.approx(180.0)  # above it: low side
+    assert plan.to_plan([50.0, 3.0, 1000.0])[1] == pytest.approx(270.0)  # east of it: left

@@ -341,7 +341,7 @@ function drawDirectional(f) {
   $("dirinfo").innerHTML = [
     ["inclination", `${fmt(d.inc, 2)}°`], ["azimuth", `${fmt(d.azi, 2)}°`],
     ["to plan", `${fmt(L(tp.distance), 2)} ${unit("hole_depth")}`],
-    ["direction to plan", `${fmt(tp.direction, 0)}° (HS)`],
+    ["direction to plan", `${fmt(tp.direction, 0)}° (toolface)`],
     ["next target", nt ? nt.name : "—"],
     ["distance to it", nt ? `${fmt(L(nt.distance), 1)} ${unit("hole_depth")}` : "—"],
     ["DLS needed", nt ? `${fmt(nt.dls_needed, 2)}°/30 m` : "—"],
