@@ -26,3 +26,44 @@ def shared_path(*parts: str) -> Path:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20261213)
+
+
+@pytest.fixture
+def serve_process():
+    """Start ``drillsim serve ARGS`` in a process of its own: ``start(args, pattern)`` waits
+    (up to 120 s) for a line of its output matching the regular expression ``pattern`` and
+    returns the match; every process started is stopped at the end of the test."""
+    import re
+    import subprocess
+    import sys
+    import time
+
+    procs = []
+
+    def start(args, pattern):
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "drillsim.cli", "serve", *map(str, args)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+        procs.append(proc)
+        t0 = time.perf_counter()
+        while time.perf_counter() - t0 < 120:
+            line = proc.stdout.readline()
+            if not line and proc.poll() is not None:
+                break
+            m = re.search(pattern, line)
+            if m:
+                return m
+        pytest.fail(f"drillsim serve {' '.join(map(str, args))} did not start")
+
+    yield start
+    for proc in procs:
+        proc.terminate()
+        try:
+            proc.wait(30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(30)
+        proc.stdout.close()

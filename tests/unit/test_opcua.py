@@ -174,92 +174,65 @@ def test_the_wall_clock_steps_by_itself(tmp_path):
     assert 20.0 < t1 - t0 < 150.0
 
 
-def test_beside_the_display_in_another_process(tmp_path):
+def test_beside_the_display_in_another_process(tmp_path, serve_process):
     import json
-    import re
-    import subprocess
-    import sys
     import time
     import urllib.request
 
     url = f"opc.tcp://127.0.0.1:{_port()}"
-    proc = subprocess.Popen(
+    web = serve_process(
         [
-            sys.executable,
-            "-m",
-            "drillsim.cli",
-            "serve",
             "short",
             "--opcua",
             url,
             "--clock",
             "wall",
             "--realtime",
-            "300",
+            300,
             "--port",
-            "0",
+            0,
             "--token",
             "display-token",
             "--opcua-password",
             PASSWORD,
             "--store",
-            str(tmp_path),
+            tmp_path,
         ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-    )
-    try:
-        web = None
-        t0 = time.perf_counter()
-        while web is None:
-            line = proc.stdout.readline()
-            assert line, "drillsim serve ended"
-            m = re.search(r"viewers:\s+(http://\S+)", line)
-            if m:
-                web = m.group(1)
-            assert time.perf_counter() - t0 < 120
+        r"viewers:\s+(http://\S+)",
+    ).group(1)
 
-        async def client():
-            c = Client(url)
-            c.set_user("driller")
-            c.set_password(PASSWORD)
-            async with c:
-                nodes = await browse(c)
-                a = await nodes["Hole/HoleDepth"].read_value()
-                await nodes["SetPoints/OnBottom"].write_value(True)
-                with pytest.raises(ua.UaStatusCodeError, match="BadOutOfRange"):
-                    await nodes["SetPoints/SurfaceRPM"].write_value(
-                        ua.Variant(math.nan, ua.VariantType.Double)
-                    )
-                t_a = await nodes["Simulation/Time"].read_value()
-                await asyncio.sleep(0.5)
-                return a, t_a, await nodes["Simulation/Time"].read_value()
+    async def client():
+        c = Client(url)
+        c.set_user("driller")
+        c.set_password(PASSWORD)
+        async with c:
+            nodes = await browse(c)
+            a = await nodes["Hole/HoleDepth"].read_value()
+            await nodes["SetPoints/OnBottom"].write_value(True)
+            with pytest.raises(ua.UaStatusCodeError, match="BadOutOfRange"):
+                await nodes["SetPoints/SurfaceRPM"].write_value(
+                    ua.Variant(math.nan, ua.VariantType.Double)
+                )
+            t_a = await nodes["Simulation/Time"].read_value()
+            await asyncio.sleep(0.5)
+            return a, t_a, await nodes["Simulation/Time"].read_value()
 
-        depth, t_a, t_b = _run(client())
-        assert t_b > t_a  # the display's thread drills, the server publishes
-        with urllib.request.urlopen(web + "api/state", timeout=10) as r:
-            state = json.loads(r.read())
-        assert state["run"]["state"] == "running"
-        assert state["run"]["hole_depth"] >= depth - 1e-6
-        rs = None
-        t0 = time.perf_counter()
-        while True:  # the refusal reaches the store through the display's thread
-            rs = RunStore(tmp_path, create=False)
-            try:
-                logged = [m for _, k, m in rs.events(1) if k == "opcua"]
-            finally:
-                rs.close()
-            if logged:
-                break
-            assert time.perf_counter() - t0 < 10
-            time.sleep(0.2)
-        assert "SurfaceRPM" in logged[0] and "not a number" in logged[0]
-    finally:
-        proc.terminate()
+    depth, t_a, t_b = _run(client())
+    assert t_b > t_a  # the display's thread drills, the server publishes
+    with urllib.request.urlopen(web + "api/state", timeout=10) as r:
+        state = json.loads(r.read())
+    assert state["run"]["state"] == "running"
+    assert state["run"]["hole_depth"] >= depth - 1e-6
+    rs = None
+    t0 = time.perf_counter()
+    while True:  # the refusal reaches the store through the display's thread
+        rs = RunStore(tmp_path, create=False)
         try:
-            proc.wait(30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(30)
-        proc.stdout.close()
+            logged = [m for _, k, m in rs.events(1) if k == "opcua"]
+        finally:
+            rs.close()
+        if logged:
+            break
+        assert time.perf_counter() - t0 < 10
+        time.sleep(0.2)
+    assert "SurfaceRPM" in logged[0] and "not a number" in logged[0]

@@ -6,10 +6,7 @@ screen there (``docs/images`` holds the ones in the README)."""
 
 import json
 import os
-import re
 import shutil
-import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
@@ -42,48 +39,12 @@ ARGS = [
 
 
 @pytest.fixture
-def server(tmp_path):
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "drillsim.cli",
-            "serve",
-            "short",
-            "--port",
-            "0",
-            "--realtime",
-            "150",
-            "--store",
-            str(tmp_path),
-            "--token",
-            TOKEN,
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
+def server(tmp_path, serve_process):
+    m = serve_process(
+        ["short", "--port", 0, "--realtime", 150, "--store", tmp_path, "--token", TOKEN],
+        r"viewers:\s+(http://\S+)",
     )
-    url = None
-    t0 = time.perf_counter()
-    while url is None and time.perf_counter() - t0 < 120:
-        line = proc.stdout.readline()
-        if not line and proc.poll() is not None:
-            break
-        m = re.search(r"viewers:\s+(http://\S+)", line)
-        if m:
-            url = m.group(1)
-    if url is None:
-        proc.kill()
-        proc.wait(30)
-        pytest.fail(f"drillsim serve did not start: {proc.stdout.read()}")
-    yield url, tmp_path
-    proc.terminate()
-    try:
-        proc.wait(30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait(30)
-    proc.stdout.close()
+    return m.group(1), tmp_path
 
 
 def _state(url):

@@ -50,10 +50,9 @@ def test_dls_to_target_is_the_arc_through_the_target():
 
 def test_unit_table_uses_the_units_layer():
     field = unit_table("field")
-    assert field["hookload"]["unit"] == units.unit_for("force", "field")
+    assert field["hookload"]["unit"] == units.unit_for("force", "field") == "klbf"
     # 1 klbf = 4448.2216 N (NIST SP 811: 1 lbf = 4.4482216152605 N)
-    if field["hookload"]["unit"] == "klbf":
-        assert 4448.2216 * field["hookload"]["factor"] == pytest.approx(1.0, rel=1e-6)
+    assert 4448.2216 * field["hookload"]["factor"] == pytest.approx(1.0, rel=1e-6)
     assert unit_table("metric")["rop"]["factor"] == pytest.approx(3600.0)  # m/s to m/h
     with pytest.raises(OperatorError, match="units must be one of"):
         unit_table("imperial-ish")
