@@ -221,6 +221,7 @@ class RigServer:
         self.refused: list[str] = []
         self.steps = 0
         self._nodes: dict[str, ua.NodeId] = {}
+        self._keys: dict[ua.NodeId, str] = {}  # the other way, for every write
         self._epoch = None
         self._sp_values: dict[str, object] = {}
         self._survey = None
@@ -363,6 +364,7 @@ class RigServer:
         )
         key = f"{(await parent.read_browse_name()).Name}/{name}"
         self._nodes[key] = node.nodeid
+        self._keys[node.nodeid] = key
         return node
 
     async def stop(self) -> None:
@@ -394,10 +396,9 @@ class RigServer:
 
     # -- writes ------------------------------------------------------------------------------
     async def _checked_write(self, params: ua.WriteParameters, user=None):
-        by_id = {v: k for k, v in self._nodes.items()}
         keep, results = [], {}
         for i, wv in enumerate(params.NodesToWrite):
-            key = by_id.get(wv.NodeId)
+            key = self._keys.get(wv.NodeId)
             if key is not None and wv.AttributeId == ua.AttributeIds.Value:
                 checked = self._check(key, wv.Value.Value)
                 if checked is not None:
@@ -420,7 +421,7 @@ class RigServer:
             )
         for (i, wv), status in zip(keep, out, strict=True):
             results[i] = status
-            key = by_id.get(wv.NodeId)
+            key = self._keys.get(wv.NodeId)
             if key is not None and status.is_good():
                 self._take(key, wv.Value.Value.Value)
         return [results[i] for i in range(len(params.NodesToWrite))]
