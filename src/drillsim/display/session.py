@@ -38,6 +38,7 @@ __all__ = [
     "TRACK",
     "LiveSession",
     "OperatorError",
+    "PlanView",
     "ReplaySession",
     "alarm_severity",
     "dls_to_target",
@@ -190,7 +191,7 @@ class _Command:
     future: concurrent.futures.Future
 
 
-class _Plan:
+class PlanView:
     """The plan, once, for the directional screen: stations every 10 m and the targets."""
 
     def __init__(self, well):
@@ -295,7 +296,7 @@ class LiveSession:
         self.run_id: int | None = None
         #: Called (in the simulation thread) after each new snapshot: the display's push.
         self.on_snapshot = None
-        self.plan = _Plan(runner.simulator.well)
+        self.plan = PlanView(runner.simulator.well)
         self._thread = threading.Thread(target=self._loop, name="drillsim-run", daemon=True)
         runner.observe(self._on_frame)
         runner.observe_events(self._on_event)
@@ -845,7 +846,7 @@ class ReplaySession:
         from drillsim.scenario import assemble, load_scenario
 
         self.scenario = load_scenario(yaml.safe_load(info["scenario_yaml"]))
-        self.plan = _Plan(assemble(self.scenario)) if self.scenario is not None else None
+        self.plan = PlanView(assemble(self.scenario)) if self.scenario is not None else None
         self.state = info.get("state", "finished")
 
     @property

@@ -224,11 +224,11 @@ def test_stop_and_replay(tmp_path, until):
 
 
 def test_the_direction_to_the_plan_is_a_toolface_across_the_hole():
-    from drillsim.display.session import _Plan
+    from drillsim.display.session import PlanView
 
     # a horizontal plan heading north at 1,000 m TVD (N, E, TVD): facing down the hole, high
     # side is up and the right hand points east -- the toolface convention
-    plan = _Plan.__new__(_Plan)
+    plan = PlanView.__new__(PlanView)
     plan.md = np.arange(0.0, 101.0)
     plan.pos = np.column_stack([plan.md, np.zeros(101), np.full(101, 1000.0)])
     dist, direction, md = plan.to_plan([50.0, -5.0, 1000.0])  # 5 m west of the plan
