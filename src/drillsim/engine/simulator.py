@@ -503,8 +503,12 @@ class Simulator:
             st.on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and self.wob > 0
         else:
             st.on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and st.wob_request > 0
-            target_wob = st.wob_request if st.on_bottom else 0.0
-            self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / _DRILL_OFF_TIME))
+            if self.bit_depth < self.hole_depth - 1e-6:
+                # a bit off bottom carries no weight: picking up releases the WOB at once
+                self.wob = 0.0
+            else:
+                target_wob = st.wob_request if st.on_bottom else 0.0
+                self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / _DRILL_OFF_TIME))
 
     def _bit_rock(self, st: StepState) -> None:
         """Rock strength at the bottomhole pressure, the motor, the bit's ROP and TOB, and
@@ -673,13 +677,18 @@ class Simulator:
             "hsi": hsi,
         }
 
-    def place(self, md: float) -> None:
-        """Put the bit on bottom of a hole drilled along the plan to ``md`` [m] (below the
-        start), at rest: for a test at a depth without drilling to it."""
+    def place(self, md: float, survey: Survey | None = None) -> None:
+        """Put the bit on bottom of a hole drilled along the plan (or along ``survey``, a
+        real well's path) to ``md`` [m] (below the start), at rest: for a test at a depth
+        without drilling to it, or to replay a real well depth by depth."""
         d = as_scalar("md", md, lo=self.start_md, hi=self.total_depth, unit="m")
-        plan_md = self.plan.survey.md
-        grid = np.append(plan_md[plan_md < d], d)
-        self.hole = Hole(self.plan.survey.interpolate(grid), self.total_depth)
+        path = self.plan.survey if survey is None else survey
+        if d > path.md[-1] + 1e-6:
+            raise ValueError(
+                f"md ({d:.1f} m) is below the survey's last station ({path.md[-1]:.1f} m)"
+            )
+        grid = np.append(path.md[path.md < d], d)
+        self.hole = Hole(path.interpolate(grid), self.total_depth)
         self.bit_depth = d
         self.crew = RigCrew(self.scenario, d, self.rng, self.events)
         self._bucket = None
@@ -695,6 +704,10 @@ class Simulator:
             mode = "pickup" if self.crew.stage == "pick_up" else "slackoff"
         hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
         st.rotating_weight = self.models.rotating_weight
+        if self.crew.stage == "slips":
+            # the string hangs in the slips, not on the hook: the hook carries only the
+            # travelling equipment, which the deadline reading zeroes out
+            hook_true = 0.0
         # viscous drag of the mud on the rotating string (the torsional model's damping)
         surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
         if rpm <= 0:
