@@ -180,6 +180,13 @@ _ALIASES = {
     "dega/100ft": "deg_per_100ft",
     "unitless": "",
     "euc": "",
+    # drilling-log spellings (LAS headers, mud-logging exports)
+    "c/min": "rpm",
+    "tonne-force": "tf",
+    "tonne_force": "tf",
+    "m/hr": "m/h",
+    "ft/hr": "ft/h",
+    "lpm": "L/min",
 }
 
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.

@@ -156,7 +156,7 @@ def export_log(
         las.append_curve("DEPT", frame.index.to_numpy(dtype=float), unit=unit, descr="hole depth")
         _las_curves(las, frame.drop(columns=["Time [UTC]"]), skip=())
         with path.open("w") as fh:
-            las.write(fh, version=2.0)
+            las.write(fh, version=2.0, fmt="%.6g")
         return path
     df = log_frame(store, run_id, unit_set, names)
     if fmt == "csv":
@@ -178,7 +178,7 @@ def export_log(
         )
         _las_curves(las, df, skip=("Time [UTC]", "Elapsed [s]", "Rig State Name"))
         with path.open("w") as fh:
-            las.write(fh, version=2.0)
+            las.write(fh, version=2.0, fmt="%.6g")
     return path
 
 
