@@ -191,10 +191,8 @@ class Calibration:
             for mode, curves in bs.items():
                 if mode == "depth [m]":
                     continue
-                for mu, hook in curves.items():
-                    ax.plot(
-                        hook / 1e3, depth, color=colours.get(mode, "k"), lw=0.8, alpha=0.5
-                    )
+                for _mu, hook in curves.items():
+                    ax.plot(hook / 1e3, depth, color=colours.get(mode, "k"), lw=0.8, alpha=0.5)
             for mode, grp in hp.groupby("mode"):
                 ax.plot(
                     grp["measured [N]"] / 1e3,
@@ -272,41 +270,76 @@ class Calibration:
         Path(path).write_text(page, encoding="utf-8")
 
 
-def _fit(names, kinds, x0, lower, upper, residual, units_of, why_not, robust_scale=1.0):
+def _fit(
+    names,
+    kinds,
+    x0,
+    lower,
+    upper,
+    residual,
+    units_of,
+    why_not,
+    robust_scale=1.0,
+    hold=(),
+    groups=None,
+):
     """Least squares with identifiability: fit all, hold the unidentifiable at x0, refit."""
-    free = list(range(len(names)))
-    held: set[int] = set()
+    held: set[int] = {names.index(n) for n in hold}
+    free = [i for i in range(len(names)) if i not in held]
     for _ in range(len(names)):
         x = np.array(x0, dtype=float)
 
-        def res(z, free=free):
+        def res(z, free=free, x=x):
             x[free] = z
             return residual(x)
 
         z0 = np.clip(np.array(x0, dtype=float)[free], np.array(lower)[free], np.array(upper)[free])
-        sol = optimize.least_squares(
-            res,
-            z0,
-            bounds=(np.array(lower)[free], np.array(upper)[free]),
-            x_scale=np.array([1e5 if kinds[i] == "offset" else 0.1 for i in free]),
-            method="trf",
-            loss="soft_l1",  # a transient at a change of movement is not a friction
-            f_scale=robust_scale,
-        )
+        weight = np.ones(1)
+        for _pass in range(2):
+            # second pass: each group (movement) weighted by its own scatter, so that the
+            # standard errors hold for points of unequal noise (a pick-up scatters more
+            # than a rotating weight)
+            sol = optimize.least_squares(
+                lambda z, w=weight: res(z) / w,
+                z0,
+                bounds=(np.array(lower)[free], np.array(upper)[free]),
+                x_scale=np.array([1e5 if kinds[i] == "offset" else 0.1 for i in free]),
+                method="trf",
+                loss="soft_l1",  # a transient at a change of movement is not a friction
+                f_scale=robust_scale / float(np.median(weight)),
+            )
+            z0 = sol.x
+            if groups is None:
+                break
+            raw = res(sol.x)
+            weight = np.ones(raw.size)
+            for gname in set(groups):
+                m = np.asarray(groups) == gname
+                rg = raw[m]
+                sc_ = 1.4826 * float(np.median(np.abs(rg - np.median(rg)))) if rg.size > 2 else 0.0
+                weight[m] = max(sc_, float(np.sqrt(np.mean(rg * rg))) / 3.0, 1e-3)
         x[free] = sol.x
         r = sol.fun
         dof = max(r.size - len(free), 1)
-        s2 = float(r @ r) / dof
+        # the residuals' scale, robustly (1.4826 MAD: the standard deviation of the bulk, not
+        # of the few transients the robust loss set aside), with the degrees of freedom
+        mad = 1.4826 * float(np.median(np.abs(r - np.median(r))))
+        s2 = mad * mad * r.size / dof
         jac = sol.jac
+        # a column of zeros (no sensitivity) means no information at all: held first
+        col = np.sqrt((jac * jac).sum(axis=0))
+        dead = [free[k] for k in range(len(free)) if col[k] <= 1e-9 * max(col.max(), 1e-300)]
+        if dead and len(dead) < len(free):
+            held.update(dead)
+            free = [i for i in free if i not in dead]
+            continue
         jtj = jac.T @ jac
         try:
             cov = s2 * np.linalg.inv(jtj)
             se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
         except np.linalg.LinAlgError:
             se = np.full(len(free), np.inf)
-        # a column of zeros (no sensitivity) means no information at all
-        col = np.sqrt((jac * jac).sum(axis=0))
-        se = np.where(col <= 1e-12 * max(col.max(), 1e-300), np.inf, se)
+        se = np.where(np.isfinite(se), se, np.inf)
         bad = [free[k] for k in range(len(free)) if not se[k] < LIMITS[kinds[free[k]]]]
         if not bad or len(free) == len(bad):
             break
@@ -408,7 +441,10 @@ def calibrate(
         rho = as_scalar("mud_density", mud_density, lo=800.0, hi=2600.0, unit="kg/m^3")
     model = StringModel(sv, well.string, well.wellbore, rho, max_course=30.0)
     dw = sc.rig.drawworks
-    sums = {d: line_sums(dw.lines, dw.sheave_efficiency, d)[0] for d in ("hoisting", "lowering", "static")}
+    sums = {
+        d: line_sums(dw.lines, dw.sheave_efficiency, d)[0]
+        for d in ("hoisting", "lowering", "static")
+    }
     states = classify_rig_states(log, thresholds)
     keep = _window(log, window) & ~log.flags["repeat"].to_numpy()
     depth_log = log.index == "depth"
@@ -480,6 +516,13 @@ def calibrate(
         )
     )
     hp = hp[hp["mode"] != "sliding"].reset_index(drop=True)
+    # a rig's surface WOB is the off-bottom weight less the hookload: a drilling point adds
+    # nothing the off-bottom points do not already say, and brings the WOB channel's error.
+    # It is used only where the log has no off-bottom points (an on-bottom depth log), where
+    # it gives the rotating weight and so the offset.
+    drilling_only = not (hp["mode"] != "drilling").any()
+    if not drilling_only:
+        hp = hp[hp["mode"] != "drilling"].reset_index(drop=True)
     has_cased = any(geom(float(d)).cased.any() for d in hp["bin"].unique()) if len(hp) else False
 
     def hook_model(x, rows):
@@ -513,6 +556,7 @@ def calibrate(
             lambda x: (hook_model(x, rows) - hp["hook"].to_numpy()) / 1e3,
             ["-", "-", "N"],
             why,
+            groups=list(hp["mode"]),
         )
         estimates.update(est)
         xfit = [est[n].value for n in ("cased_friction", "open_hole_friction", "hookload_offset")]
@@ -552,7 +596,10 @@ def calibrate(
                 vals = []
                 for d in depths:
                     h = model.loads(float(d), m, 0.0, 0.0, friction=mu).hookload
-                    vals.append(deadline_reading(max(h, 0.0), dw.lines, sums[di], dw.travelling_weight) + off)
+                    vals.append(
+                        deadline_reading(max(h, 0.0), dw.lines, sums[di], dw.travelling_weight)
+                        + off
+                    )
                 broom[m][mu] = np.array(vals)
 
     # -- torque -----------------------------------------------------------------------------
@@ -583,10 +630,13 @@ def calibrate(
         return out
 
     has_drilling = bool((tp["mode"] == "drilling").any()) if len(tp) else False
+    has_off_bottom = bool((tp["mode"] == "rotating").any()) if len(tp) else False
     if len(tp) >= 3:
         tstart = [
             estimates["cased_friction"].value if "cased_friction" in estimates else start[0],
-            estimates["open_hole_friction"].value if "open_hole_friction" in estimates else start[1],
+            estimates["open_hole_friction"].value
+            if "open_hole_friction" in estimates
+            else start[1],
             _bit_mu(sc, well),
         ]
         test, trms = _fit(
@@ -598,10 +648,18 @@ def calibrate(
             lambda x: (torque_model(x, trows) - tp["torque"].to_numpy()) / 1e3,
             ["-", "-", "-"],
             [
-                "the torque shows no contact with the cased hole",
-                "the torque shows no contact with the open hole",
+                "the torque shows no contact with the cased hole"
+                if has_off_bottom
+                else "no rotation off bottom: the string's and the bit's torque cannot be told "
+                "apart, the string's is held at the hookload fit's (or the scenario's) friction",
+                "the torque shows no contact with the open hole"
+                if has_off_bottom
+                else "no rotation off bottom: the string's and the bit's torque cannot be told "
+                "apart, the string's is held at the hookload fit's (or the scenario's) friction",
                 "no on-bottom torque" if not has_drilling else "the WOB does not vary enough",
             ],
+            hold=() if has_off_bottom else ("torque_cased_friction", "torque_open_hole_friction"),
+            groups=list(tp["mode"]),
         )
         estimates.update(test)
         tp["modelled"] = torque_model([test[n].value for n in test], trows)
@@ -647,7 +705,10 @@ def calibrate(
         # - 4 W / (pi D^2)), so the inversion is closed-form (drillbotics_si at CCS = 1 Pa,
         # no thrust term, gives 13.33 RPM mu WOB Eff / D per pascal)
         rop_unit = np.array(
-            [drillbotics_si(mu_bit, w, n, 1.0, diameter, 1.0)[0] for w, n in zip(g["wob"], g["rpm"], strict=True)]
+            [
+                drillbotics_si(mu_bit, w, n, 1.0, diameter, 1.0)[0]
+                for w, n in zip(g["wob"], g["rpm"], strict=True)
+            ]
         )
         area = math.pi / 4.0 * diameter**2
         ccs = eff * (rop_unit / g["rop"].to_numpy() + g["wob"].to_numpy() / area)
@@ -661,7 +722,10 @@ def calibrate(
             string_t = np.array(
                 [
                     model.loads(
-                        float(d), "rotating", 0.0, 0.0,
+                        float(d),
+                        "rotating",
+                        0.0,
+                        0.0,
                         friction=np.where(geom(float(b)).cased, fr_c, fr_o),
                         geometry=geom(float(b)),
                     ).surface_torque
@@ -674,7 +738,11 @@ def calibrate(
         mse = np.where(
             np.isfinite(tob),
             mechanical_specific_energy(
-                g["wob"].to_numpy(), g["rpm"].to_numpy(), np.nan_to_num(tob), g["rop"].to_numpy(), diameter
+                g["wob"].to_numpy(),
+                g["rpm"].to_numpy(),
+                np.nan_to_num(tob),
+                g["rop"].to_numpy(),
+                diameter,
             ),
             np.nan,
         )

@@ -793,6 +793,127 @@ def survey(
     console.print(_survey_table(sv.name, sv, unit_system))
 
 
+def _log_and_survey(log_path, survey_path, mapping):
+    """A drilling log and an optional survey, or a clear error and exit code 2."""
+    from drillsim.io import read_survey_csv, read_witsml_trajectory
+    from drillsim.io.drilling_log import read_drilling_log
+
+    maps = {}
+    for item in mapping or []:
+        col, sep, ch = item.partition("=")
+        if not sep:
+            raise typer.BadParameter(f"{item!r}; write COLUMN=channel", param_hint="--map")
+        maps[col.strip()] = ch.strip()
+    try:
+        log = read_drilling_log(log_path, mapping=maps)
+        sv = None
+        if survey_path is not None:
+            sv = (
+                read_witsml_trajectory(survey_path)
+                if survey_path.suffix.lower() == ".xml"
+                else read_survey_csv(survey_path)
+            )
+    except ValueError as exc:
+        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
+        raise typer.Exit(2) from None
+    return log, sv
+
+
+@app.command()
+def calibrate(
+    log_path: Path = typer.Argument(..., exists=True, help="Drilling log: CSV, LAS or WITSML."),
+    scenario: str = typer.Option(..., "--scenario", help=_SCENARIO_HELP),
+    survey_path: Path = typer.Option(
+        None, "--survey", exists=True, dir_okay=False, help="The well's survey (CSV or WITSML)."
+    ),
+    output: Path = typer.Option(
+        Path("calibration"), "--output", "-o", help="Folder for the page and the scenario."
+    ),
+    start: str = typer.Option(None, "--from", help="Start of the part to use: UTC time or depth."),
+    end: str = typer.Option(None, "--to", help="End of the part to use: UTC time or depth."),
+    mapping: list[str] = typer.Option(None, "--map", help="COLUMN=channel, over the mnemonics."),
+) -> None:
+    """Fit friction factors, the hookload offset, torque friction and drillability to a log;
+    write the calibrated scenario and an HTML page."""
+    import yaml
+
+    from drillsim.calibration import calibrate as run_calibration
+
+    log, sv = _log_and_survey(log_path, survey_path, mapping)
+    sc = _load_or_exit(scenario)
+
+    def _bound(v):
+        if v is None:
+            return None
+        try:
+            return float(v)
+        except ValueError:
+            return v
+
+    window = None if start is None and end is None else (_bound(start), _bound(end))
+    try:
+        cal = run_calibration(log, sc, sv, window=window)
+    except ValueError as exc:
+        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
+        raise typer.Exit(2) from None
+    output.mkdir(parents=True, exist_ok=True)
+    table = Table(title=f"Calibration of {sc.name} on {log_path.name}")
+    for col in ("estimate", "value", "std. error", "unit", "verdict"):
+        table.add_column(col, overflow="fold")
+    for e in cal.estimates.values():
+        table.add_row(e.name, f"{e.value:.4g}", f"{e.std_error:.3g}", e.unit, e.verdict)
+    console.print(table)
+    for a in cal.assumptions:
+        console.print(f"- {a}", soft_wrap=True, markup=False)
+    page = output / "calibration.html"
+    cal.write_html(page)
+    scen = output / f"{sc.name}-calibrated.yaml"
+    scen.write_text(yaml.safe_dump(cal.calibrated_scenario(), sort_keys=False))
+    cal.table().to_csv(output / "estimates.csv", index=False)
+    console.print(f"page {page}, scenario {scen}", soft_wrap=True, markup=False)
+
+
+@app.command()
+def replay(
+    log_path: Path = typer.Argument(..., exists=True, help="Drilling log: CSV, LAS or WITSML."),
+    scenario: str = typer.Option(..., "--scenario", help=_SCENARIO_HELP),
+    survey_path: Path = typer.Option(
+        None, "--survey", exists=True, dir_okay=False, help="The well's survey (CSV or WITSML)."
+    ),
+    output: Path = typer.Option(Path("replay"), "--output", "-o", help="Folder for the results."),
+    bin_size: float = typer.Option(5.0, "--bin", help="Depth bins [m]."),
+    mapping: list[str] = typer.Option(None, "--map", help="COLUMN=channel, over the mnemonics."),
+) -> None:
+    """Drive the simulator along a log's measured WOB, RPM, flow and ROP; compare the
+    modelled hookload, torque and SPP with the measured."""
+    from drillsim.replay import replay as run_replay
+
+    log, sv = _log_and_survey(log_path, survey_path, mapping)
+    sc = _load_or_exit(scenario)
+    try:
+        res = run_replay(log, sc, sv, bin_size=bin_size)
+    except ValueError as exc:
+        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
+        raise typer.Exit(2) from None
+    output.mkdir(parents=True, exist_ok=True)
+    summary = res.summary()
+    table = Table(title=f"Replay of {log_path.name} on {sc.name}: measured - modelled")
+    for col in ("channel", "points", "mean measured", "mean residual", "residual std"):
+        table.add_column(col, justify="right" if col != "channel" else "left")
+    for _, r in summary.iterrows():
+        table.add_row(
+            f"{r['channel']} [{r['unit']}]",
+            str(r["points"]),
+            f"{r['mean measured']:.4g}",
+            f"{r['mean residual']:.4g}",
+            f"{r['residual std']:.3g}",
+        )
+    console.print(table)
+    res.table.to_csv(output / "replay.csv", index=False)
+    res.write_html(output / "replay.html", title=f"Replay of {log_path.name} on {sc.name}")
+    console.print(f"results in {output}", soft_wrap=True, markup=False)
+
+
 @app.command()
 def convert(
     quantity: str = typer.Argument(..., help='A quantity with its unit, e.g. "10.5 ppg".'),

@@ -193,8 +193,8 @@ def replay(
     frame["bin"] = np.floor(frame["depth"] / bin_size) * bin_size
     bins = frame.groupby("bin").median()
     dt = sim.dt
-    n_settle = max(int(round(settle / dt)), 1)
-    n_avg = max(int(round(average / dt)), 1)
+    n_settle = max(round(settle / dt), 1)
+    n_avg = max(round(average / dt), 1)
     rows = []
     for _, b in bins.iterrows():
         sim.place(float(b["depth"]), path)

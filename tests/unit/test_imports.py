@@ -36,9 +36,16 @@ LAYERS = (
         "drillsim.diagnosis",
     ),
     ("drillsim.scenario", "drillsim.interface", "drillsim.equipment"),
-    ("drillsim.wells", "drillsim.io"),
+    ("drillsim.wells", "drillsim.io", "drillsim.rig_states"),
     ("drillsim.engine", "drillsim.automation"),
-    ("drillsim.runner", "drillsim.report", "drillsim.analysis", "drillsim.gym"),
+    (
+        "drillsim.runner",
+        "drillsim.report",
+        "drillsim.analysis",
+        "drillsim.gym",
+        "drillsim.calibration",
+        "drillsim.replay",
+    ),
     ("drillsim.sweep", "drillsim.display", "drillsim.opcua", "drillsim.control"),
     ("drillsim.cli",),
 )

@@ -128,11 +128,38 @@ def read_survey_csv(
     missing = [r for r in ("md", "inc", "azi") if r not in found]
     if missing:
         raise ValueError(f"{path}: no column for {', '.join(missing)} in header {cols}")
+    body = lines[1:]
+    first = body[0].split(delimiter) if body and delimiter else (body[0].split() if body else [])
+
+    def _numeric(text):
+        try:
+            float(text)
+        except ValueError:
+            return False
+        return True
+
+    # a units row under the header ("m,deg,deg (true north),...") gives the columns' units
+    if first and not any(_numeric(first[j]) for j, _ in found.values() if j < len(first)):
+        for role, (j, unit) in list(found.items()):
+            if unit is None and j < len(first) and first[j].strip():
+                found[role] = (j, re.sub(r"\s*\(.*\)\s*$", "", first[j].strip()))
+        body = body[1:]
+        offset = 3
+    else:
+        offset = 2
+    used = sorted(j for j, _ in found.values())
     rows = []
-    for lineno, line in enumerate(lines[1:], start=2):
+    for lineno, line in enumerate(body, start=offset):
         fields = line.split(delimiter) if delimiter else line.split()
         try:
-            rows.append([float(f) if f.strip() else np.nan for f in fields])
+            rows.append(
+                [
+                    (float(fields[j]) if fields[j].strip() else np.nan)
+                    if j in used and j < len(fields)
+                    else np.nan
+                    for j in range(len(fields))
+                ]
+            )
         except ValueError:
             raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
     width = len(cols)
