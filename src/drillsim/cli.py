@@ -1076,6 +1076,13 @@ def run(
         metavar="RUN",
         help="Start the optimiser in each formation from the best setpoints run RUN found.",
     ),
+    resume: int = typer.Option(
+        None,
+        "--resume",
+        metavar="RUN",
+        help="Continue interrupted run RUN (killed, crashed, stopped) from its last "
+        "checkpoint, with its own scenario and driller; it ends as the uninterrupted run would.",
+    ),
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
@@ -1083,13 +1090,28 @@ def run(
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from drillsim.runner import run_scenario
+    from drillsim.runner import resume_run, run_scenario
     from drillsim.store import RunStore, StoreError
 
-    sc = _load_or_exit(scenario)
-    _well_or_exit(sc)  # a well that cannot be drilled is refused before anything is written
+    if resume is not None:
+        try:
+            rs = RunStore(store, create=False)
+            stored = rs.run(resume)["scenario_yaml"]
+            rs.close()
+        except (FileNotFoundError, ValueError, StoreError) as exc:
+            Console(stderr=True).print(f"--resume: {exc}", style="red", markup=False)
+            raise typer.Exit(2) from None
+        import yaml
+
+        sc = _load_or_exit(yaml.safe_load(stored))
+    else:
+        sc = _load_or_exit(scenario)
+        _well_or_exit(sc)  # a well that cannot be drilled is refused before anything is written
     try:
-        RunStore(store).close()  # a store that cannot be opened is said before the run
+        rs = RunStore(store)  # a store that cannot be opened or written is said before the run
+        rs.close()
+        if rs.read_only:
+            rs._writable()
     except StoreError as exc:
         console.print(f"[red]{exc}")
         raise typer.Exit(2) from None
@@ -1153,16 +1175,24 @@ def run(
 
         previous = signal.signal(signal.SIGINT, on_sigint)
         try:
-            result = run_scenario(
-                sc if scenario != sc.name else scenario,
-                store,
-                realtime=realtime,
-                progress=progress,
-                steering=steering,
-                driller=driller,
-                mitigation=mitigation,
-                warm_start=warm_start,
-            )
+            if resume is not None:
+                try:
+                    result = resume_run(store, resume, realtime=realtime, progress=progress)
+                except ValueError as exc:
+                    bar.stop()
+                    Console(stderr=True).print(f"--resume: {exc}", style="red", markup=False)
+                    raise typer.Exit(2) from None
+            else:
+                result = run_scenario(
+                    sc if scenario != sc.name else scenario,
+                    store,
+                    realtime=realtime,
+                    progress=progress,
+                    steering=steering,
+                    driller=driller,
+                    mitigation=mitigation,
+                    warm_start=warm_start,
+                )
         except KeyboardInterrupt:
             bar.stop()
             _interrupted(store, "the run")

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import pickle
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -45,8 +46,17 @@ from drillsim.interface import (
 )
 from drillsim.scenario import Scenario, assemble, load_scenario, scenario_yaml
 from drillsim.store import RunStore
+from drillsim.store.sqlite import CHECKPOINT_EVERY
 
-__all__ = ["SETPOINT_LIMITS", "Frame", "RunResult", "Runner", "make_runner", "run_scenario"]
+__all__ = [
+    "SETPOINT_LIMITS",
+    "Frame",
+    "RunResult",
+    "Runner",
+    "make_runner",
+    "resume_run",
+    "run_scenario",
+]
 
 _CLIP_BITS = {"rpm": 1, "wob": 2, "flow": 4, "rop": 8, "torque": 16}
 #: Setpoint limits :meth:`Runner.set_limits` takes, and the setpoint field each clips.
@@ -61,6 +71,22 @@ SETPOINT_LIMITS = {
 _OPTIMISER_EVERY = 600
 #: Steps between two progress calls (a simulated minute at 1 s).
 _PROGRESS_EVERY = 60
+#: The run loop's own state, saved in a checkpoint beside the plant's and the controller's.
+_COUNTERS = (
+    "_k",
+    "_on_bottom_time",
+    "_rotating_time",
+    "_stick_slip_time",
+    "_drilled",
+    "_violations",
+    "_n_events",
+    "_n_sim_events",
+    "_log_every",
+    "_threshold",
+    "_status",
+    "_override",
+    "_limits",
+)
 
 
 @dataclass
@@ -205,6 +231,10 @@ class Runner:
         self.writer = None
         self.measurements: Measurements | None = None
         self.summary: dict | None = None
+        #: Write a checkpoint every :data:`~drillsim.store.sqlite.CHECKPOINT_EVERY` s of wall
+        #: time, so that ``drillsim run --resume`` can continue the run if it is killed.
+        self.checkpoints = True
+        self._last_checkpoint = time.monotonic()
 
     # -- attaching ------------------------------------------------------------------------------
     def observe(self, callback: Callable[[Frame], None]) -> None:
@@ -355,11 +385,97 @@ class Runner:
         frame = Frame(k, sp, m, truth, dict(self._status), logged, row)
         for observe in self._observers:
             observe(frame)
+        if self.checkpoints and time.monotonic() - self._last_checkpoint >= CHECKPOINT_EVERY:
+            self.checkpoint()
         if self.realtime:
             ahead = m.time / self.realtime - (time.perf_counter() - self._wall0)
             if ahead > 0:
                 time.sleep(ahead)
         return frame
+
+    # -- checkpoints and resume ---------------------------------------------------------------
+    def checkpoint(self) -> None:
+        """Save what a restart needs -- the plant, the controller (their random generators
+        with them), the run loop's counters -- with everything recorded so far, in one
+        commit. A controller that cannot be saved (an outside program's proxy) turns the
+        checkpoints off, said once as an event; the run goes on."""
+        state = {
+            "simulator": self.simulator,
+            "controller": self.controller,
+            "measurements": self.measurements,
+            "counters": {name: getattr(self, name) for name in _COUNTERS},
+        }
+        try:
+            blob = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+        except (pickle.PicklingError, TypeError, AttributeError) as exc:
+            self.checkpoints = False
+            self.record_event(
+                self.simulator.t,
+                "checkpoint",
+                f"checkpoints off: the run's state cannot be saved ({exc}); a kill cannot be "
+                "resumed",
+            )
+            return
+        wall = time.perf_counter() - self._wall0
+        self.writer.checkpoint(self.simulator.t, wall, blob)
+        self._last_checkpoint = time.monotonic()
+
+    @classmethod
+    def resume(
+        cls,
+        store_dir,
+        run_id: int,
+        *,
+        realtime: float | None = None,
+        progress: Callable | None = None,
+    ) -> Runner:
+        """An interrupted run, taken up at its last checkpoint (:meth:`checkpoint`): what it
+        recorded after the checkpoint is removed and will be drilled again, the same way --
+        the random generators are restored with the plant and the controller.
+
+        Raises
+        ------
+        ValueError
+            Unknown run, a run finished or alive in another process, or without a
+            checkpoint.
+        FileNotFoundError
+            No run store in ``store_dir``.
+        """
+        store = RunStore(store_dir, create=False)
+        try:
+            info = store.run(run_id)
+            cp = store.checkpoint(run_id)
+            writer = store.reopen(run_id)  # checks the state, removes what follows cp
+        except BaseException:
+            store.close()
+            raise
+        state = pickle.loads(cp["state"])
+        self = cls.__new__(cls)
+        sim = state["simulator"]
+        self.scenario = sim.scenario
+        self.controller = state["controller"]
+        self.realtime = realtime
+        self.progress = progress
+        self.simulator = sim
+        self.extra = dict(info.get("extra") or {})
+        self.extra.setdefault("driller", type(self.controller).__name__)
+        self._text = info["scenario_yaml"]
+        self._store_dir = Path(store_dir)
+        self._observers = []
+        self._event_observers = []
+        self.store = store
+        self.writer = writer
+        self.measurements = state["measurements"]
+        self.summary = None
+        for name, value in state["counters"].items():
+            setattr(self, name, value)
+        self._results = getattr(self.controller, "optimiser_results", None)
+        self.checkpoints = True
+        self._last_checkpoint = time.monotonic()
+        self._wall0 = time.perf_counter() - cp["wall"]
+        # in the store, not in the summary's count: the summary is the uninterrupted run's
+        writer.event(sim.t, "resume", f"run resumed at t = {sim.t:.0f} s from its checkpoint")
+        return self
 
     def run(self) -> RunResult:
         """Drill to the end and close the run; what it did."""
@@ -434,6 +550,12 @@ class Runner:
             if changes:
                 sp = sp.replace(**changes)
         return sp
+
+
+def resume_run(store_dir, run_id: int, *, realtime=None, progress=None) -> RunResult:
+    """Continue an interrupted run from its last checkpoint to the end (:meth:`Runner.resume`);
+    what it did. The summary is that of the uninterrupted run with the same seed."""
+    return Runner.resume(store_dir, run_id, realtime=realtime, progress=progress).run()
 
 
 def run_scenario(scenario, store_dir="drillsim-runs", **options) -> RunResult:

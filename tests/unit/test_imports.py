@@ -48,6 +48,7 @@ LAYERS = (
     ),
     ("drillsim.sweep", "drillsim.display", "drillsim.opcua", "drillsim.control"),
     ("drillsim.cli",),
+    ("drillsim.__main__",),
 )
 LAYER = {name: i for i, names in enumerate(LAYERS) for name in names}
 

@@ -20,10 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["COMMIT_EVERY", "RunStore", "RunWriter", "StoreError"]
+__all__ = ["CHECKPOINT_EVERY", "COMMIT_EVERY", "RunStore", "RunWriter", "StoreError"]
 
 #: Wall time between two commits of a running writer [s]: what a kill can lose at most.
 COMMIT_EVERY = 0.25
+#: Wall time between two checkpoints of a running run [s]: what a resumed run drills again.
+CHECKPOINT_EVERY = 1.0
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
@@ -51,6 +53,11 @@ CREATE TABLE IF NOT EXISTS events (
 );
 CREATE TABLE IF NOT EXISTS surveys (
     run_id INTEGER NOT NULL, t REAL NOT NULL, md REAL, inc REAL, azi REAL, accepted INTEGER
+);
+CREATE TABLE IF NOT EXISTS checkpoints (
+    run_id INTEGER PRIMARY KEY, t REAL NOT NULL, log_rowid INTEGER NOT NULL,
+    event_rowid INTEGER NOT NULL, survey_rowid INTEGER NOT NULL, wall REAL NOT NULL,
+    state BLOB NOT NULL
 );
 CREATE TABLE IF NOT EXISTS optimiser (
     run_id INTEGER NOT NULL, formation TEXT NOT NULL, wob REAL NOT NULL, rpm REAL NOT NULL,
@@ -100,6 +107,26 @@ class RunStore:
             )
         if self.folder.exists() and not self.folder.is_dir():
             raise StoreError(f"the run store {self.folder} is a file, not a folder (--store)")
+        #: The store's folder or file cannot be written (an archive, a read-only mount): it
+        #: is opened for reading only, as a snapshot, and writing to it raises StoreError.
+        self.read_only = self.path.is_file() and not (
+            os.access(self.folder, os.W_OK) and os.access(self.path, os.W_OK)
+        )
+        if self.read_only:
+            try:
+                # immutable: no -shm/-wal can be made in a folder that cannot be written
+                self.db = sqlite3.connect(f"file:{self.path}?mode=ro&immutable=1", uri=True)
+                self.db.execute("SELECT COUNT(*) FROM runs").fetchone()
+            except sqlite3.Error as exc:
+                raise StoreError(
+                    f"cannot read the run store in {self.folder} (read-only): {exc}"
+                ) from None
+            return
+        if self.folder.exists() and not os.access(self.folder, os.W_OK):
+            raise StoreError(
+                f"cannot make a run store in {self.folder}: the folder is read-only "
+                "(--store names another)"
+            )
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
             self.db = sqlite3.connect(self.path, timeout=30.0)
@@ -114,8 +141,16 @@ class RunStore:
         self.db.close()
 
     # -- writing -------------------------------------------------------------------------------
+    def _writable(self) -> None:
+        if self.read_only:
+            raise StoreError(
+                f"the run store in {self.folder} is read-only (its folder or file cannot be "
+                "written): a run needs a writable --store"
+            )
+
     def new_run(self, scenario_name: str, scenario_yaml: str, channels, extra=None) -> RunWriter:
         """Register a run (state ``running``) and return its writer."""
+        self._writable()
         cur = self.db.execute(
             "INSERT INTO runs (scenario, scenario_yaml, state, started_utc, pid, host, extra) "
             "VALUES (?, ?, 'running', ?, ?, ?, ?)",
@@ -241,6 +276,54 @@ class RunStore:
             )
         return {f: {"wob": w, "rpm": r, "objective": j} for f, w, r, j in rows}
 
+    def checkpoint(self, run_id: int) -> dict | None:
+        """A run's last checkpoint: ``t`` [s], ``wall`` [s of wall time run before it],
+        ``state`` (bytes), or None if it has none."""
+        row = self.db.execute(
+            "SELECT t, wall, state FROM checkpoints WHERE run_id = ?", (int(run_id),)
+        ).fetchone()
+        if row is None:
+            return None
+        return {"t": float(row[0]), "wall": float(row[1]), "state": bytes(row[2])}
+
+    def reopen(self, run_id: int) -> RunWriter:
+        """Take an interrupted run up again at its last checkpoint: what was recorded after
+        it (and will be drilled again) is removed, the run is marked ``running`` by this
+        process, and its writer returned.
+
+        Raises
+        ------
+        ValueError
+            Unknown run, a run that is finished or still running in a live process, or one
+            without a checkpoint.
+        """
+        self._writable()
+        info = self.run(run_id)
+        if info["state"] != "interrupted":
+            raise ValueError(
+                f"run {run_id} is {info['state']}; only an interrupted run can be resumed"
+            )
+        row = self.db.execute(
+            "SELECT log_rowid, event_rowid, survey_rowid FROM checkpoints WHERE run_id = ?",
+            (int(run_id),),
+        ).fetchone()
+        if row is None:
+            raise ValueError(
+                f"run {run_id} has no checkpoint (it stopped before its first, or an earlier "
+                "version of drillsim wrote it)"
+            )
+        log_id, event_id, survey_id = row
+        self.db.execute("DELETE FROM log WHERE run_id = ? AND rowid > ?", (run_id, log_id))
+        self.db.execute("DELETE FROM events WHERE run_id = ? AND rowid > ?", (run_id, event_id))
+        self.db.execute("DELETE FROM surveys WHERE run_id = ? AND rowid > ?", (run_id, survey_id))
+        self.db.execute(
+            "UPDATE runs SET state = 'running', pid = ?, host = ?, ended_utc = NULL, "
+            "summary = NULL WHERE id = ?",
+            (os.getpid(), os.uname().nodename, run_id),
+        )
+        self.db.commit()
+        return RunWriter(self, int(run_id), len(self.channels(run_id)))
+
     def integrity_ok(self) -> bool:
         return self.db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
 
@@ -295,6 +378,27 @@ class RunWriter:
         self.store.db.commit()
         self._last_commit = time.monotonic()
 
+    def checkpoint(self, t: float, wall: float, state: bytes) -> None:
+        """Commit everything so far with the run's state at simulated time ``t`` [s] (after
+        ``wall`` seconds of wall time), in one transaction: a resumed run starts from it."""
+        if self._rows:
+            self.store.db.executemany("INSERT INTO log VALUES (?, ?, ?)", self._rows)
+            self._rows = []
+        db = self.store.db
+
+        def last(table):
+            # rowids only grow: every row of this run written after the checkpoint has a
+            # larger one than the table's largest now (an O(1) look-up, whatever the size)
+            v = db.execute(f"SELECT MAX(rowid) FROM {table}")
+            return int(v.fetchone()[0] or 0)
+
+        db.execute(
+            "INSERT OR REPLACE INTO checkpoints VALUES (?, ?, ?, ?, ?, ?, ?)",
+            (self.run_id, float(t), last("log"), last("events"), last("surveys"), wall, state),
+        )
+        db.commit()
+        self._last_commit = time.monotonic()
+
     def finish(self, state: str, summary: dict) -> None:
         """Close the run as ``finished`` (or another state) with its summary."""
         self.commit()
@@ -314,4 +418,8 @@ def _seed(scenario_text) -> int | None:
         seed = (data.get("simulation") or {}).get("seed")
     except (yaml.YAMLError, AttributeError):
         return None
+    if seed is None:  # the scenario takes the schema's default seed
+        from drillsim.scenario.schema import SimulationSpec
+
+        seed = SimulationSpec().seed
     return int(seed) if isinstance(seed, int) else None

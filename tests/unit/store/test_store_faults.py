@@ -104,3 +104,71 @@ def test_two_processes_writing_one_store_and_a_reader_beside_them(tmp_path):
         assert a.equals(b)
     finally:
         rs.close()
+
+
+@pytest.fixture
+def read_only(tmp_path):
+    """Make a folder read-only: by its mode for a user, by a read-only bind mount for root
+    (root writes through any mode); skip where neither can be done."""
+    import os
+
+    made = []
+
+    def make(folder):
+        if os.geteuid() != 0:
+            for p in folder.iterdir():
+                p.chmod(0o444)
+            folder.chmod(0o555)
+            made.append(("chmod", folder))
+            return folder
+        target = tmp_path / f"ro-{len(made)}"
+        target.mkdir()
+        ok = subprocess.run(["mount", "--bind", str(folder), str(target)], capture_output=True)
+        if ok.returncode != 0:
+            pytest.skip("running as root without the right to mount: no read-only folder")
+        made.append(("mount", target))
+        ro = subprocess.run(["mount", "-o", "remount,bind,ro", str(target)], capture_output=True)
+        if ro.returncode != 0:
+            pytest.skip("running as root without the right to remount read-only")
+        return target
+
+    yield make
+    for how, p in made:
+        if how == "mount":
+            subprocess.run(["umount", str(p)], capture_output=True)
+        else:
+            p.chmod(0o755)
+            for q in p.iterdir():
+                q.chmod(0o644)
+
+
+def test_a_read_only_store_is_read_and_refuses_a_run(tmp_path, read_only):
+    src = tmp_path / "store"
+    res = CliRunner().invoke(
+        app, ["run", "short", "--driller", "roadmap", "--no-exports", "--store", str(src)]
+    )
+    assert res.exit_code == 0, res.output
+    ro = read_only(src)
+    store = RunStore(ro)
+    assert store.read_only
+    assert store.runs()[0]["state"] == "finished"
+    assert len(store.log(1)) > 1000  # the whole log reads
+    with pytest.raises(StoreError, match="read-only"):
+        store.new_run("x", "name: x\n", [("a", "m")])
+    assert store.integrity_ok()
+    store.close()
+    res = CliRunner().invoke(app, ["run", "short", "--no-exports", "--store", str(ro)])
+    assert res.exit_code == 2 and "read-only" in " ".join(res.output.split())
+    res = CliRunner().invoke(
+        app, ["export", "1", "--store", str(ro), "-o", str(tmp_path / "log.csv")]
+    )
+    assert res.exit_code == 0 and (tmp_path / "log.csv").stat().st_size > 10_000
+
+
+def test_a_read_only_empty_folder_is_a_clear_error(tmp_path, read_only):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "keep").write_text("")
+    ro = read_only(empty)
+    with pytest.raises(StoreError, match="read-only"):
+        RunStore(ro)

@@ -1,0 +1,153 @@
+"""Resume: a run killed with SIGKILL at a random moment, resumed, ends as an uninterrupted run
+with the same seed, and nothing recorded before the kill is lost."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from drillsim.runner import Runner, make_runner, resume_run, run_scenario
+from drillsim.store import RunStore
+
+#: Summary entries that depend on the machine's clock, not on the run.
+UNSTABLE = {"run_id", "wall_time_s", "realtime_factor"}
+
+
+def _stable(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k not in UNSTABLE}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("reference")
+    res = run_scenario("short", folder, driller="roadmap")
+    store = RunStore(folder)
+    log = store.log(res.run_id)
+    events = store.events(res.run_id)
+    store.close()
+    return res.summary, log, events
+
+
+def test_resume_in_process_is_the_uninterrupted_run(reference, tmp_path):
+    summary, log, events = reference
+    r = make_runner("short", tmp_path, driller="roadmap")
+    r.checkpoints = False  # only the checkpoint written below, at a known time
+    r.start()
+    for _ in range(4000):  # past the first connection
+        r.step()
+    r.checkpoint()
+    t_checkpoint = r.simulator.t
+    for _ in range(500):  # drilled on after the checkpoint: to be removed and drilled again
+        r.step()
+    r.writer.commit()
+    r.store.db.execute("UPDATE runs SET pid = NULL WHERE id = ?", (r.writer.run_id,))
+    r.store.db.commit()
+    r.store.close()  # the process "dies" here: no finish
+    resumed = Runner.resume(tmp_path, 1)
+    assert resumed.simulator.t == t_checkpoint
+    res = resumed.run()
+    assert _stable(res.summary) == _stable(summary)
+    store = RunStore(tmp_path)
+    got = store.log(1)
+    assert len(got) == len(log)
+    # every channel, bit for bit (the log is float32 in the store)
+    assert np.array_equal(got.to_numpy(), log.to_numpy(), equal_nan=True)
+    got_events = [e for e in store.events(1) if e[1] != "resume"]
+    assert got_events == events
+    assert store.integrity_ok()
+
+
+def test_resume_refuses_a_finished_run(reference, tmp_path):
+    run_scenario("short", tmp_path, driller="roadmap")
+    with pytest.raises(ValueError, match="finished"):
+        resume_run(tmp_path, 1)
+
+
+def _kill_and_resume(folder, delay: float):
+    """Start `drillsim run short` in another process, SIGKILL it ``delay`` s after its first
+    checkpoint, resume it; the summary of the resumed run."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "drillsim",
+        "run",
+        "short",
+        "--store",
+        str(folder),
+        "--driller",
+        "roadmap",
+        "--no-exports",
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    db = folder / "drillsim.sqlite"
+    deadline = time.monotonic() + 120.0
+    try:
+        while time.monotonic() < deadline:  # bounded wait for the first checkpoint
+            if db.exists():
+                try:
+                    with sqlite3.connect(db, timeout=5.0) as con:
+                        if con.execute("SELECT COUNT(*) FROM checkpoints").fetchone()[0]:
+                            break
+                except sqlite3.OperationalError:
+                    pass
+            if proc.poll() is not None:
+                pytest.fail("the run ended before its first checkpoint")
+            time.sleep(0.05)
+        time.sleep(delay)
+        assert proc.poll() is None, "the run finished before the kill: make the delay shorter"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    store = RunStore(folder)
+    before = store.log(1)
+    assert store.runs()[0]["state"] == "interrupted"
+    assert store.integrity_ok()
+    store.close()
+    out = folder / "summary.json"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "drillsim",
+            "run",
+            "--resume",
+            "1",
+            "--store",
+            str(folder),
+            "--no-exports",
+            "--summary-json",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    store = RunStore(folder)
+    after = store.log(1)
+    assert store.runs()[0]["state"] == "finished"
+    assert store.integrity_ok()
+    store.close()
+    return json.loads(out.read_text()), before, after
+
+
+def test_sigkill_then_resume_gives_the_same_summary(reference, tmp_path):
+    summary, log, _ = reference
+    delay = float(np.random.default_rng().uniform(0.2, 2.5))  # a random moment of the run
+    got, before, after = _kill_and_resume(tmp_path, delay)
+    assert _stable({k: v for k, v in got.items() if k != "outputs"}) == _stable(summary), delay
+    # nothing recorded before the kill is lost: its rows are all there, unchanged
+    n = len(before)
+    assert n > 0
+    assert np.array_equal(after.to_numpy()[: n - 1], before.to_numpy()[: n - 1], equal_nan=True)
+    assert np.array_equal(after.to_numpy(), log.to_numpy(), equal_nan=True)
