@@ -1311,6 +1311,7 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
         from drillsim.display.session import LiveSession
 
         session = LiveSession(rig.runner, speed=realtime)
+        session.paused = options.get("paused", False)
         rig.session = session
         write_token = token or secrets.token_urlsafe(16)
         sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
@@ -1495,6 +1496,7 @@ def serve(
                 "token": token,
                 "host": host,
                 "port": port,
+                "paused": paused,
             },
         )
         return

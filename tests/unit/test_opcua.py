@@ -236,3 +236,34 @@ def test_beside_the_display_in_another_process(tmp_path, serve_process):
         assert time.perf_counter() - t0 < 10
         time.sleep(0.2)
     assert "SurfaceRPM" in logged[0] and "not a number" in logged[0]
+
+
+def test_paused_beside_the_display_stays_paused(tmp_path, serve_process):
+    # --paused was once dropped on the way to the OPC UA server's display: the run drilled
+    import json
+    import time
+    import urllib.request
+
+    web = serve_process(
+        [
+            "short",
+            "--opcua",
+            f"opc.tcp://127.0.0.1:{_port()}",
+            "--clock",
+            "wall",
+            "--max-speed",
+            "--paused",
+            "--port",
+            0,
+            "--opcua-password",
+            PASSWORD,
+            "--store",
+            tmp_path,
+        ],
+        r"viewers:\s+(http://\S+)",
+    ).group(1)
+    time.sleep(1.0)  # at full speed a running well would be hours on by now
+    with urllib.request.urlopen(web + "api/state", timeout=10) as r:
+        state = json.loads(r.read())
+    assert state["run"]["paused"] is True
+    assert state["t"] < 10.0
