@@ -317,15 +317,31 @@ def run_sweep(
         import dask
 
         cluster = None
-        # the workers' statistical profiler samples every thread's stack every 10 ms, and the
-        # event loop's watchdog ticks every 20 ms: both take the GIL from the simulator's
-        # Python-heavy step (about a fifth of a run). The profiler off, the ticks at 1 s, the
-        # system monitor at 5 s, no dashboard (a sweep has its own progress bar)
+        # What a worker does beside the task slows the simulator's Python-heavy step, measured
+        # in-task against a plain process (benchmarks/bench_sweep.py; 4 short runs):
+        # - the statistical profiler samples every thread's stack every 10 ms and the event
+        #   loop's watchdog ticks every 20 ms, both taking the GIL: the profiler off, the
+        #   ticks at 1 s, the system monitor at 5 s, no dashboard (a sweep has its progress);
+        # - the memory monitor reads the process's memory every 100 ms, and spilling and
+        #   pausing act on it: 5 s, no spill or pause (a run's results are a row; the nanny
+        #   still ends a worker past 95 % of its memory limit); +4 % of run time before;
+        # - the nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, so that glibc gives
+        #   memory back to the system at once, at the price of mapping it again: the numpy
+        #   temporaries of every step paid it, +4 %. glibc's own threshold instead.
         dask.config.set(
             {
                 "distributed.worker.profile.enabled": False,
                 "distributed.admin.tick.interval": "1s",
                 "distributed.admin.system-monitor.interval": "5s",
+                "distributed.worker.memory.monitor-interval": "5s",
+                "distributed.worker.memory.target": False,
+                "distributed.worker.memory.spill": False,
+                "distributed.worker.memory.pause": False,
+                "distributed.nanny.pre-spawn-environ": {
+                    "OMP_NUM_THREADS": 1,
+                    "MKL_NUM_THREADS": 1,
+                    "OPENBLAS_NUM_THREADS": 1,
+                },
             }
         )
         if scheduler is None:
