@@ -365,7 +365,16 @@ def _assemble(
 
 
 def _to_si(path, name, values, unit, kind) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
+    values = np.asarray(values)
+    if values.dtype.kind not in "fiu":
+        nums = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy(dtype=float)
+        bad = np.flatnonzero(np.isnan(nums) & pd.notna(pd.Series(values)).to_numpy())
+        if bad.size:
+            k = int(bad[0])
+            raise LogError(f"{path}: column {name!r} row {k + 1}: {values[k]!r} is not a number")
+        values = nums
+    # an infinite reading is no reading: missing (NaN, counted in the flags), never a number
+    values = np.where(np.isinf(values), np.nan, values.astype(float))
     u = _clean_unit(unit)
     if u is None:
         raise LogError(f"{path}: column {name!r} has no unit")
