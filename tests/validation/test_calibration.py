@@ -131,6 +131,12 @@ def test_volve_f4_cased_friction_from_the_trips():
     assert abs(off.value - in_slips) < 0.1 * 1.4e6
     # no string below the shoe: the open hole's friction cannot be had from this log
     assert not cal.estimates["open_hole_friction"].identifiable
+    # the logging company's own rig state, an outside reference: its "in slips" samples
+    # (code 4, plus the circulating and rotating flags) are in slips by the classifier too.
+    # Its other codes mark phases (a whole trip), not what the string does each 10 s.
+    code = log.other["rig_activity_code"].to_numpy()
+    theirs = (code % 100) % 10 == 4
+    assert np.mean(states[theirs] == ObservedState.IN_SLIPS) > 0.9  # 94.6 % measured
 
 
 def test_volve_f9a_calibrated_and_replayed():
