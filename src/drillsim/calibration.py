@@ -193,30 +193,14 @@ class Calibration:
                     continue
                 for _mu, hook in curves.items():
                     ax.plot(hook / 1e3, depth, color=colours.get(mode, "k"), lw=0.8, alpha=0.5)
-            for mode, grp in hp.groupby("mode"):
-                ax.plot(
-                    grp["measured [N]"] / 1e3,
-                    grp["bit_depth [m]"],
-                    "o",
-                    ms=3,
-                    color=colours.get(mode, "k"),
-                    label=f"{mode} (measured)",
-                )
+            _by_mode(ax, hp, "measured [N]", colours, " (measured)")
             ax.invert_yaxis()
             ax.set_xlabel("hookload [kN]")
             ax.set_ylabel("bit depth [m MD]")
             ax.set_title("Broomstick: curves at friction 0.1 ... 0.5 and the fit")
             ax.legend(fontsize=8)
             ax = axes[1]
-            for mode, grp in hp.groupby("mode"):
-                ax.plot(
-                    grp["residual [N]"] / 1e3,
-                    grp["bit_depth [m]"],
-                    "o",
-                    ms=3,
-                    color=colours.get(mode, "k"),
-                    label=mode,
-                )
+            _by_mode(ax, hp, "residual [N]", colours, "")
             ax.axvline(0.0, color="k", lw=0.8)
             ax.invert_yaxis()
             ax.set_xlabel("measured - modelled hookload [kN]")
@@ -268,6 +252,19 @@ class Calibration:
             + "</body></html>"
         )
         Path(path).write_text(page, encoding="utf-8")
+
+
+def _by_mode(ax, points, column, colours, suffix):
+    """One hookload column of the points against bit depth, in kN, a colour per movement."""
+    for mode, grp in points.groupby("mode"):
+        ax.plot(
+            grp[column] / 1e3,
+            grp["bit_depth [m]"],
+            "o",
+            ms=3,
+            color=colours.get(mode, "k"),
+            label=f"{mode}{suffix}",
+        )
 
 
 def _fit(

@@ -819,19 +819,25 @@ def _log_and_survey(log_path, survey_path, mapping):
     return log, sv
 
 
+_LOG_ARG = typer.Argument(..., exists=True, help="Drilling log: CSV, LAS or WITSML.")
+_LOG_SCENARIO = typer.Option(..., "--scenario", help=_SCENARIO_HELP)
+_LOG_SURVEY = typer.Option(
+    None, "--survey", exists=True, dir_okay=False, help="The well's survey (CSV or WITSML)."
+)
+_LOG_MAP = typer.Option(None, "--map", help="COLUMN=channel, over the mnemonics.")
+
+
 @app.command()
 def calibrate(
-    log_path: Path = typer.Argument(..., exists=True, help="Drilling log: CSV, LAS or WITSML."),
-    scenario: str = typer.Option(..., "--scenario", help=_SCENARIO_HELP),
-    survey_path: Path = typer.Option(
-        None, "--survey", exists=True, dir_okay=False, help="The well's survey (CSV or WITSML)."
-    ),
+    log_path: Path = _LOG_ARG,
+    scenario: str = _LOG_SCENARIO,
+    survey_path: Path = _LOG_SURVEY,
     output: Path = typer.Option(
         Path("calibration"), "--output", "-o", help="Folder for the page and the scenario."
     ),
     start: str = typer.Option(None, "--from", help="Start of the part to use: UTC time or depth."),
     end: str = typer.Option(None, "--to", help="End of the part to use: UTC time or depth."),
-    mapping: list[str] = typer.Option(None, "--map", help="COLUMN=channel, over the mnemonics."),
+    mapping: list[str] = _LOG_MAP,
 ) -> None:
     """Fit friction factors, the hookload offset, torque friction and drillability to a log;
     write the calibrated scenario and an HTML page."""
@@ -875,14 +881,12 @@ def calibrate(
 
 @app.command()
 def replay(
-    log_path: Path = typer.Argument(..., exists=True, help="Drilling log: CSV, LAS or WITSML."),
-    scenario: str = typer.Option(..., "--scenario", help=_SCENARIO_HELP),
-    survey_path: Path = typer.Option(
-        None, "--survey", exists=True, dir_okay=False, help="The well's survey (CSV or WITSML)."
-    ),
+    log_path: Path = _LOG_ARG,
+    scenario: str = _LOG_SCENARIO,
+    survey_path: Path = _LOG_SURVEY,
     output: Path = typer.Option(Path("replay"), "--output", "-o", help="Folder for the results."),
     bin_size: float = typer.Option(5.0, "--bin", help="Depth bins [m]."),
-    mapping: list[str] = typer.Option(None, "--map", help="COLUMN=channel, over the mnemonics."),
+    mapping: list[str] = _LOG_MAP,
 ) -> None:
     """Drive the simulator along a log's measured WOB, RPM, flow and ROP; compare the
     modelled hookload, torque and SPP with the measured."""

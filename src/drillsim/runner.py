@@ -319,7 +319,10 @@ class Runner:
         self._results = getattr(self.controller, "optimiser_results", None)
         self.store = RunStore(self._store_dir)
         self.writer = self.store.new_run(
-            sc.name, self._text, [(c.name, c.unit) for c in CHANNELS], extra=self.extra
+            sc.name,
+            self._text,
+            [(c.name, c.unit) for c in CHANNELS],
+            extra={**self.extra, "seed": sc.simulation.seed},
         )
         sim = self.simulator
         m = sim.reset()

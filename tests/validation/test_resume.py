@@ -32,6 +32,8 @@ def reference(tmp_path_factory):
     store = RunStore(folder)
     log = store.log(res.run_id)
     events = store.events(res.run_id)
+    # the seed is recorded and listed, the schema's default where the scenario names none
+    assert store.runs()[0]["seed"] == 1
     store.close()
     return res.summary, log, events
 

@@ -176,11 +176,16 @@ class RunStore:
         """All runs: id, scenario, state (running / finished / interrupted), times, the
         simulation's random seed, summary."""
         rows = self.db.execute(
-            "SELECT id, scenario, state, started_utc, ended_utc, pid, summary, scenario_yaml "
-            "FROM runs ORDER BY id"
+            "SELECT id, scenario, state, started_utc, ended_utc, pid, summary, scenario_yaml, "
+            "extra FROM runs ORDER BY id"
         ).fetchall()
         out = []
-        for rid, scen, state, start, end, pid, summary, text in rows:
+        for rid, scen, state, start, end, pid, summary, text, extra in rows:
+            # the seed the run drilled with, as its writer recorded it (a drillsim run records
+            # the scenario's, its default included), else the one its scenario text names
+            seed = (json.loads(extra or "{}") or {}).get("seed")
+            if not isinstance(seed, int):
+                seed = _seed(text)
             if state == "running" and not _alive(pid):
                 state = "interrupted"
             n = self.db.execute(
@@ -195,7 +200,7 @@ class RunStore:
                     "ended_utc": end,
                     "samples": int(n[0]),
                     "simulated_time_s": float(n[1] or 0.0),
-                    "seed": _seed(text),
+                    "seed": seed,
                     "summary": json.loads(summary) if summary else None,
                 }
             )
@@ -418,8 +423,4 @@ def _seed(scenario_text) -> int | None:
         seed = (data.get("simulation") or {}).get("seed")
     except (yaml.YAMLError, AttributeError):
         return None
-    if seed is None:  # the scenario takes the schema's default seed
-        from drillsim.scenario.schema import SimulationSpec
-
-        seed = SimulationSpec().seed
     return int(seed) if isinstance(seed, int) else None

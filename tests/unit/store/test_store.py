@@ -20,10 +20,7 @@ def test_write_read_and_states(tmp_path):
     assert st.runs()[0]["state"] == "finished" and st.runs()[0]["summary"] == {"ok": True}
     assert st.events(w.run_id)[0][1] == "note"
     assert st.integrity_ok()
-    # the scenario text gives no simulation seed: the run drilled with the schema's default
-    from drillsim.scenario.schema import SimulationSpec
-
-    assert st.runs()[0]["seed"] == SimulationSpec().seed
+    assert st.runs()[0]["seed"] is None  # the scenario text gives no simulation seed
     w2 = st.new_run("seeded", "name: s\nsimulation: {seed: 42}\n", [("a", "m")])
     w2.finish("finished", {})
     assert st.runs()[1]["seed"] == 42
