@@ -373,7 +373,17 @@ def _window(log, window):
     if isinstance(lo, str) or isinstance(hi, str):
         if log.start is None:
             raise ValueError("window: times given, but the log has no timestamps")
-        to_s = (lambda v: (pd.Timestamp(v, tz="UTC") - log.start).total_seconds()) if True else 0
+
+        def to_s(v):
+            if not isinstance(v, str):
+                return float(v)  # seconds already
+            try:
+                stamp = pd.Timestamp(v)
+            except ValueError:
+                raise ValueError(f"window: {v!r} is not a time") from None
+            stamp = stamp.tz_localize("UTC") if stamp.tzinfo is None else stamp.tz_convert("UTC")
+            return (stamp - log.start).total_seconds()
+
         lo = -math.inf if lo is None else to_s(lo)
         hi = math.inf if hi is None else to_s(hi)
     lo = -math.inf if lo is None else float(lo)
