@@ -155,3 +155,18 @@ def test_volve_f9a_calibrated_and_replayed():
     assert s.loc["hookload", "mean |residual| / measured"] < 0.01
     # the SPP with assumed rheology and nozzles: within 10 %
     assert s.loc["spp", "mean |residual| / measured"] < 0.10
+
+
+def test_volve_witsml_log_through_the_reader():
+    # the WITSML 1.4.1.1 chunks of the F-9 real-time log, read as one time-indexed log
+    folder = shared_path("volve", "15_9-F-9", "log", "GenTime")
+    log = read_drilling_log(folder)
+    assert log.index == "time" and log.start is not None
+    for ch in ("bit_depth", "hookload", "surface_torque", "surface_rpm", "wob_surface", "flow_in"):
+        assert log.has(ch), ch
+    # SI through the units layer: a hookload in hundreds of kN, not tonnes or klbf
+    assert 1e5 < np.nanmedian(log.values("hookload")) < 5e6
+    states = classify_rig_states(log)
+    code = np.nan_to_num(log.other["RigActivityCode"].to_numpy())
+    theirs = (code % 100) % 10 == 4  # the logging company's "in slips"
+    assert np.mean(states[theirs] == ObservedState.IN_SLIPS) > 0.85  # 89 % measured
