@@ -31,6 +31,7 @@ import csv
 import io
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -83,8 +84,9 @@ def _key(name: str) -> str:
     return re.sub(r"[^A-Z0-9]", "", str(name).upper())
 
 
+@lru_cache(maxsize=1)
 def _table() -> dict[str, str]:
-    """Normalised mnemonic -> channel."""
+    """Normalised mnemonic -> channel (built once)."""
     from drillsim.io.wits import mnemonic
 
     out: dict[str, str] = {}
@@ -241,6 +243,7 @@ def _assemble(
                 f"allowed: {', '.join(sorted(LOG_CHANNELS))}, or 'time', 'depth', 'timestamp'"
             )
     names = [c[0] for c in columns]
+    src = {c[0]: (c[1], c[2]) for c in columns}  # name -> (unit, values)
     for col in list(mapping) + list(units_map):
         if col not in names:
             raise LogError(f"{path}: no column {col!r} (columns: {', '.join(names)})")
@@ -259,15 +262,15 @@ def _assemble(
                 n = keys.get(k)
                 if n is None:
                     continue
-                unit = units_map.get(n, dict((c[0], c[1]) for c in columns)[n])
-                vals = dict((c[0], c[2]) for c in columns)[n]
+                unit = units_map.get(n, src[n][0])
+                vals = src[n][1]
                 if vals.dtype.kind in "fiu" and unit not in (None, "", "ISO8601"):
                     idx_col, kind = n, "time"
                     break
             if idx_col is None:
                 for k in _STAMP_NAMES:
                     n = keys.get(k)
-                    if n is not None and dict((c[0], c[2]) for c in columns)[n].dtype.kind == "O":
+                    if n is not None and src[n][1].dtype.kind == "O":
                         idx_col, kind = n, "timestamp"
                         break
         if idx_col is None and index in (None, "depth"):
@@ -286,7 +289,6 @@ def _assemble(
             )
     if index is not None and index not in ("time", "depth"):
         raise LogError(f"index must be 'time' or 'depth'; got {index!r}")
-    src = {c[0]: (c[1], c[2]) for c in columns}
     unit, vals = src[idx_col]
     unit = units_map.get(idx_col, unit)
     start = None
@@ -320,15 +322,6 @@ def _assemble(
         if ch in data:
             ignored[name] = f"a second column for {ch} (kept {sources[ch][0]!r})"
             continue
-        if values.dtype.kind not in "fiu":
-            nums = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy(dtype=float)
-            bad = np.flatnonzero(np.isnan(nums) & pd.notna(pd.Series(values)).to_numpy())
-            if bad.size:
-                k = int(bad[0])
-                raise LogError(
-                    f"{path}: column {name!r} ({ch}) row {k + 1}: {values[k]!r} is not a number"
-                )
-            values = nums
         u = units_map.get(name, col_unit)
         si_unit, qkind = LOG_CHANNELS[ch]
         if u is None:
@@ -454,9 +447,13 @@ def _read_las(path: Path):
         is_time = False
     cols = []
     for c in las.curves:
-        name = c.descr if _key(c.mnemonic) not in _table() and c.descr else c.mnemonic
-        if _key(name) not in _table():
-            name = c.mnemonic
+        # the mnemonic, or the description where only that names a channel
+        known = _table()
+        name = (
+            c.descr
+            if _key(c.mnemonic) not in known and _key(c.descr or "") in known
+            else c.mnemonic
+        )
         cols.append((name, c.unit, np.asarray(c.data, dtype=float)))
     return cols, (cols[0][0], "time" if is_time else "depth")
 
