@@ -48,7 +48,9 @@ from drillsim.rig_states import ObservedState, RigStateThresholds, classify_rig_
 
 __all__ = ["Calibration", "Estimate", "calibrate"]
 
-#: Largest standard error of an identifiable estimate, by parameter kind.
+#: Largest standard error of an identifiable estimate, by parameter kind: a friction factor
+#: [-] known to +/-0.05 (a tenth of the 0.1-0.5 range field practice spans), an offset [N] to
+#: 20 kN (2 t, the resolution a driller reads a weight indicator to).
 LIMITS = {"friction": 0.05, "offset": 2.0e4, "bit_friction": 0.05}
 _G = 9.80665
 
@@ -428,6 +430,7 @@ def calibrate(
     """
     from drillsim._validate import as_scalar
     from drillsim.bit.models import drillbotics_si
+    from drillsim.bit.rock import ccs_unchecked
     from drillsim.dynamics.string_model import MUD_DAMPING
     from drillsim.indicators import drilling_strength, mechanical_specific_energy
     from drillsim.mechanics import StringModel
@@ -706,40 +709,34 @@ def calibrate(
             )
             .sort_values("depth")
         )
-        mu_bit = _bit_mu(sc, well)
+        tvd = sv.interpolate(np.minimum(g["depth"].to_numpy(), sv.md[-1])).tvd
+        rocks = [well.formation_at(float(t)) for t in tvd]
+        # the DSATS bit friction at each depth: the bit's aggressiveness times the rock's there
+        mu_bit = sc.bit.aggressiveness * np.array([f.aggressiveness for f in rocks])
         eff = sc.bit.efficiency
         # DSATS with the thrust term, inverted for the rock's CCS: ROP is linear in 1/(CCS/Eff
         # - 4 W / (pi D^2)), so the inversion is closed-form (drillbotics_si at CCS = 1 Pa,
         # no thrust term, gives 13.33 RPM mu WOB Eff / D per pascal)
         rop_unit = np.array(
             [
-                drillbotics_si(mu_bit, w, n, 1.0, diameter, 1.0)[0]
-                for w, n in zip(g["wob"], g["rpm"], strict=True)
+                drillbotics_si(mu, w, n, 1.0, diameter, 1.0)[0]
+                for mu, w, n in zip(mu_bit, g["wob"], g["rpm"], strict=True)
             ]
         )
         area = math.pi / 4.0 * diameter**2
         ccs = eff * (rop_unit / g["rop"].to_numpy() + g["wob"].to_numpy() / area)
-        tvd = sv.interpolate(np.minimum(g["depth"].to_numpy(), sv.md[-1])).tvd
-        mu_s = estimates.get("torque_open_hole_friction")
         tob = np.full(len(g), np.nan)
         if np.isfinite(g["torque"]).any():
-            mc = estimates.get("torque_cased_friction")
-            fr_c = mc.value if mc else start[0]
-            fr_o = mu_s.value if mu_s else start[1]
-            string_t = np.array(
-                [
-                    model.loads(
-                        float(d),
-                        "rotating",
-                        0.0,
-                        0.0,
-                        friction=np.where(geom(float(b)).cased, fr_c, fr_o),
-                        geometry=geom(float(b)),
-                    ).surface_torque
-                    + MUD_DAMPING * d * n * 2.0 * math.pi / 60.0
-                    for d, b, n in zip(g["depth"], g["bin"], g["rpm"], strict=True)
-                ]
-            )
+            # the string's share of the surface torque: the torque fit's model, off bottom
+            # (no bit torque), at the fitted torque friction or the scenario's
+            fr = [
+                estimates[n].value if n in estimates else start[i]
+                for i, n in enumerate(("torque_cased_friction", "torque_open_hole_friction"))
+            ]
+            rows_off = [
+                (float(b), "rotating", 0.0, n) for b, n in zip(g["bin"], g["rpm"], strict=True)
+            ]
+            string_t = torque_model([fr[0], fr[1], 0.0], rows_off)
             tob = np.maximum(g["torque"].to_numpy() - string_t, 0.0)
         doc = g["rop"].to_numpy() / (g["rpm"].to_numpy() / 60.0)
         mse = np.where(
@@ -756,12 +753,13 @@ def calibrate(
         ds = drilling_strength(g["wob"].to_numpy(), doc, diameter)
         # the UCS under the scenario's formation's friction angle and the overbalance of the
         # mud's hydrostatic head over the pore pressure (annular friction left out)
-        ucs = np.empty(len(g))
-        for k, t in enumerate(tvd):
-            f = well.formation_at(float(t))
-            dp = max((rho - f.pore_gradient) * _G * float(t), 0.0)
-            s = math.sin(math.radians(f.friction_angle))
-            ucs[k] = ccs[k] - dp - 2.0 * dp * s / (1.0 - s)
+        # (CCS is linear in UCS: UCS = CCS less the confinement, the CCS of a UCS of 0)
+        ucs = np.array(
+            [
+                c - ccs_unchecked(0.0, f.friction_angle, max((rho - f.pore_gradient) * _G * t, 0.0))
+                for c, f, t in zip(ccs, rocks, tvd, strict=True)
+            ]
+        )
         edges = np.concatenate([[tvd[0]], 0.5 * (tvd[1:] + tvd[:-1])]) if len(tvd) else tvd
         drill = pd.DataFrame(
             {
@@ -780,7 +778,8 @@ def calibrate(
         )
         assumptions.append(
             f"drillability: DSATS bit model with the scenario's bit efficiency {eff:g} and "
-            f"aggressiveness {mu_bit:.3g} (bit x formation); UCS from CCS with the "
+            f"aggressiveness {mu_bit.min():.3g}-{mu_bit.max():.3g} (bit x formation); UCS "
+            "from CCS with the "
             "formation's friction angle and the mud's hydrostatic overbalance"
         )
     return Calibration(
@@ -794,5 +793,6 @@ def _section_friction(sc, cased: bool) -> float:
 
 
 def _bit_mu(sc, well) -> float:
+    """The torque fit's starting bit friction: the bit's aggressiveness times a middle rock's."""
     f = well.formations[len(well.formations) // 2] if well.formations else None
     return sc.bit.aggressiveness * (f.aggressiveness if f is not None else 1.0)
