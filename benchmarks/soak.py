@@ -42,6 +42,7 @@ import numpy as np
 import websockets
 import yaml
 
+from bench_display import _rss_kib  # the display benchmark's, beside this script
 from drillsim.scenario import scenario_yaml
 from drillsim.store import RunStore
 
@@ -55,13 +56,6 @@ def _port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def _rss_kib(pid: int) -> int:
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1])
-    return 0
 
 
 def _start(scenario: Path, store: Path, opc_port: int):

@@ -814,8 +814,7 @@ def _log_and_survey(log_path, survey_path, mapping):
                 else read_survey_csv(survey_path)
             )
     except ValueError as exc:
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
     return log, sv
 
 
@@ -860,8 +859,7 @@ def calibrate(
     try:
         cal = run_calibration(log, sc, sv, window=window)
     except ValueError as exc:
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
     output.mkdir(parents=True, exist_ok=True)
     table = Table(title=f"Calibration of {sc.name} on {log_path.name}")
     for col in ("estimate", "value", "std. error", "unit", "verdict"):
@@ -897,8 +895,7 @@ def replay(
     try:
         res = run_replay(log, sc, sv, bin_size=bin_size)
     except ValueError as exc:
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
     output.mkdir(parents=True, exist_ok=True)
     summary = res.summary()
     table = Table(title=f"Replay of {log_path.name} on {sc.name}: measured - modelled")
@@ -929,8 +926,7 @@ def convert(
     try:
         out = units.convert_quantity(quantity, to)
     except units.UnitError as exc:
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
     console.print(f"{quantity} = {out:.6g} {to}")
 
 
@@ -1026,6 +1022,12 @@ def _well_or_exit(source):
         raise typer.Exit(2) from None
 
 
+def _exit_with(exc: Exception) -> None:
+    """A user's mistake said on stderr, in red, and exit code 2 (no traceback)."""
+    Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
+    raise typer.Exit(2) from None
+
+
 def _load_or_exit(source: str):
     from drillsim.scenario import ScenarioError, load_scenario
 
@@ -1114,8 +1116,7 @@ def run(
     try:
         rs = RunStore(store)  # a store that cannot be opened or written is said before the run
         rs.close()
-        if rs.read_only:
-            rs._writable()
+        rs.require_writable()
     except StoreError as exc:
         console.print(f"[red]{exc}")
         raise typer.Exit(2) from None
@@ -1693,8 +1694,7 @@ def _open_store(store):
     try:
         return RunStore(store, create=False)
     except (FileNotFoundError, StoreError) as exc:
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
 
 
 def _open_run(store, run_id):
@@ -1703,8 +1703,7 @@ def _open_run(store, run_id):
         rs.run(run_id)
     except ValueError as exc:
         rs.close()
-        Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-        raise typer.Exit(2) from None
+        _exit_with(exc)
     return rs
 
 

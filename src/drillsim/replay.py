@@ -148,13 +148,13 @@ def replay(
     """
     from drillsim._validate import as_scalar
     from drillsim.engine import Simulator
-    from drillsim.engine.simulator import _DRILL_OFF_TIME
+    from drillsim.engine.simulator import DRILL_OFF_TIME
     from drillsim.interface import Setpoints
 
     bin_size = as_scalar("bin_size", bin_size, lo=0.0, hi=500.0, lo_open=True, unit="m")
     average = as_scalar("average", average, lo=0.0, hi=3600.0, lo_open=True, unit="s")
     settle = (
-        5.0 * _DRILL_OFF_TIME + average
+        5.0 * DRILL_OFF_TIME + average
         if settle is None
         else as_scalar("settle", settle, lo=average, hi=36000.0, unit="s")
     )

@@ -200,6 +200,9 @@ class Runner:
         The scenario as stored; the validated scenario dumped to YAML if None.
     well : Well, optional
         The scenario's well objects, when already built (shared with the controller).
+    simulator : Simulator, optional
+        The plant, when already made (a run restored from a checkpoint); made from the
+        scenario if None.
     """
 
     def __init__(
@@ -213,13 +216,18 @@ class Runner:
         extra: dict | None = None,
         scenario_text: str | None = None,
         well=None,
+        simulator: Simulator | None = None,
     ):
         self.scenario: Scenario = load_scenario(scenario)
         sc = self.scenario
         self.controller = controller
         self.realtime = realtime
         self.progress = progress
-        self.simulator = Simulator(sc, well=assemble(sc) if well is None else well)
+        self.simulator = (
+            Simulator(sc, well=assemble(sc) if well is None else well)
+            if simulator is None
+            else simulator
+        )
         self.extra = dict(extra or {"driller": type(controller).__name__})
         self._text = scenario_text if scenario_text is not None else _dump_yaml(sc)
         self._store_dir = Path(store_dir)
@@ -452,29 +460,25 @@ class Runner:
         except BaseException:
             store.close()
             raise
-        state = pickle.loads(cp["state"])
-        self = cls.__new__(cls)
-        sim = state["simulator"]
-        self.scenario = sim.scenario
-        self.controller = state["controller"]
-        self.realtime = realtime
-        self.progress = progress
-        self.simulator = sim
-        self.extra = dict(info.get("extra") or {})
-        self.extra.setdefault("driller", type(self.controller).__name__)
-        self._text = info["scenario_yaml"]
-        self._store_dir = Path(store_dir)
-        self._observers = []
-        self._event_observers = []
-        self.store = store
-        self.writer = writer
+        state = pickle.loads(cp["state"])  # the user's own store: trusted like code
+        sim, ctl = state["simulator"], state["controller"]
+        extra = dict(info.get("extra") or {})
+        extra.setdefault("driller", type(ctl).__name__)
+        self = cls(
+            sim.scenario,  # the scenario plant and controller share, restored with them
+            ctl,
+            store_dir,
+            realtime=realtime,
+            progress=progress,
+            extra=extra,
+            scenario_text=info["scenario_yaml"],
+            simulator=sim,
+        )
+        self.store, self.writer = store, writer
         self.measurements = state["measurements"]
-        self.summary = None
         for name, value in state["counters"].items():
             setattr(self, name, value)
-        self._results = getattr(self.controller, "optimiser_results", None)
-        self.checkpoints = True
-        self._last_checkpoint = time.monotonic()
+        self._results = getattr(ctl, "optimiser_results", None)
         self._wall0 = time.perf_counter() - cp["wall"]
         # in the store, not in the summary's count: the summary is the uninterrupted run's
         writer.event(sim.t, "resume", f"run resumed at t = {sim.t:.0f} s from its checkpoint")

@@ -83,13 +83,16 @@ def test_calibration_recovers_what_it_was_drilled_with(drilled, tmp_path):
         assert e.identifiable, e.verdict
         # within 3 stated standard errors (99.7 % for an unbiased, normal estimator)
         assert abs(e.value - truth) < 3.0 * e.std_error, (name, e.value, e.std_error)
-    # the torque's friction factors are those of the same hole
+    # the torque's friction factors are those of the same hole, to a tenth of each factor
+    # drilled with (0.02 of 0.20, 0.03 of 0.35): the precision torque is calibrated to in
+    # practice, where 0.05 separates one mud system from another
     assert abs(cal.estimates["torque_cased_friction"].value - 0.20) < 0.02
     assert abs(cal.estimates["torque_open_hole_friction"].value - 0.35) < 0.03
     out = cal.calibrated_scenario()
     assert out["hole"][0]["friction"] == pytest.approx(
         0.20, abs=3 * cal.estimates["cased_friction"].std_error
     )
+    # the offset written as the sensor's bias: 3 % of 150 kN is 3.5 of its stated 1.3 kN errors
     assert out["sensors"]["hookload"]["bias"] == pytest.approx(OFFSET, rel=0.03)
     page = tmp_path / "cal.html"
     cal.write_html(page)

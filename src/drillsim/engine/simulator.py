@@ -94,7 +94,8 @@ _SSS_WOB_CELL = 10e3  # ... per 10 kN of WOB [N] ...
 _SSS_RPM_CELL = 10.0  # ... and per 10 rev/min
 _STRIBECK_RPM = 30.0  # the bit's Stribeck speed [rev/min] (docs/dynamics.md)
 _TORSION_ELEMENTS = 12  # elements of the lumped torsional string
-_DRILL_OFF_TIME = 20.0  # time constant of the rig's WOB control (the drill-off response) [s]
+#: Time constant of the rig's own WOB control (the drill-off response) [s].
+DRILL_OFF_TIME = 20.0
 _MAX_FLOW_REQUEST = 0.2  # flow requests are capped here before the pumps' own limits [m^3/s]
 _PUMPS_ON = 0.01  # MWD pulses need at least this flow [m^3/s]
 _MOTOR_NO_LOAD = 0.08  # a motor's no-load pressure drop, as a share of its rated dP at max flow
@@ -508,7 +509,7 @@ class Simulator:
                 self.wob = 0.0
             else:
                 target_wob = st.wob_request if st.on_bottom else 0.0
-                self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / _DRILL_OFF_TIME))
+                self.wob += (target_wob - self.wob) * (1.0 - math.exp(-dt / DRILL_OFF_TIME))
 
     def _bit_rock(self, st: StepState) -> None:
         """Rock strength at the bottomhole pressure, the motor, the bit's ROP and TOB, and

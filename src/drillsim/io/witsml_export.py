@@ -177,8 +177,7 @@ def export_witsml(store, run_id: int, folder) -> list[Path]:
     _common(tr, ended)
     out.append(_write(root, folder / "trajectory" / "1.xml"))
 
-    cols = [(c, f"{c.name} [{c.unit}]") for c in CHANNELS]
-    cols = [(c, col) for c, col in cols if col in log.columns]
+    cols = [(c, c.column) for c in CHANNELS if c.column in log.columns]
     data = log[[col for _, col in cols]].to_numpy(dtype=float)
     uoms = [WITSML_UOM.get(c.unit, (c.unit, 1.0)) for c, _ in cols]
     factors = np.array([f for _, f in uoms])

@@ -141,7 +141,8 @@ class RunStore:
         self.db.close()
 
     # -- writing -------------------------------------------------------------------------------
-    def _writable(self) -> None:
+    def require_writable(self) -> None:
+        """Raise StoreError if the store is read-only (:attr:`read_only`)."""
         if self.read_only:
             raise StoreError(
                 f"the run store in {self.folder} is read-only (its folder or file cannot be "
@@ -150,7 +151,7 @@ class RunStore:
 
     def new_run(self, scenario_name: str, scenario_yaml: str, channels, extra=None) -> RunWriter:
         """Register a run (state ``running``) and return its writer."""
-        self._writable()
+        self.require_writable()
         cur = self.db.execute(
             "INSERT INTO runs (scenario, scenario_yaml, state, started_utc, pid, host, extra) "
             "VALUES (?, ?, 'running', ?, ?, ?, ?)",
@@ -302,7 +303,7 @@ class RunStore:
             Unknown run, a run that is finished or still running in a live process, or one
             without a checkpoint.
         """
-        self._writable()
+        self.require_writable()
         info = self.run(run_id)
         if info["state"] != "interrupted":
             raise ValueError(
