@@ -918,11 +918,14 @@ class Simulator:
         the bit): a well that follows its plan exactly scores 0, one that zig-zags about it
         scores the mean extra curvature it put in the hole.
         """
-        end = min(self.hole_depth, self.total_depth)
+        # the last station can lie up to a station spacing behind the bit (a run stopped
+        # between stations): the courses end at the last station, not at the bit
+        sv = self.drilled_survey()
+        end = min(float(sv.md[-1]), self.total_depth)
         if end - self.start_md < 60.0:
             return 0.0
         md = np.arange(self.start_md, end, 30.0)
-        drilled = self.drilled_survey().interpolate(md)
+        drilled = sv.interpolate(md)
         planned = self.plan.survey.interpolate(md)
         d = minimum_curvature(md, drilled.inc, drilled.azi).dls[1:]
         p = minimum_curvature(md, planned.inc, planned.azi).dls[1:]

@@ -204,3 +204,20 @@ def test_an_underbalanced_well_raises_a_well_control_alarm():
     for _ in range(50):
         m = ok.step(drv.step(m))
     assert not any("well control" in msg for _, _, msg in ok.events)
+
+
+def test_tortuosity_of_a_hole_stopped_between_stations():
+    # a run interrupted with the bit past the last station and past a 30 m course end (the
+    # case a Ctrl-C hit): the tortuosity is taken to the last station, not an error
+    sim = Simulator("short")
+    sim.reset()
+    hole = sim.hole
+    for _ in range(20000):
+        hole.extend(0.1, 0.0, 0.0, 0.0, 0.0, 0.0)
+        n = math.floor((hole.depth - sim.start_md) / 30.0)
+        if n >= 3 and hole.md[-1] < sim.start_md + 30.0 * n < hole.depth:
+            break
+    else:
+        pytest.fail("never stopped between a station and the bit past a course end")
+    t = sim.tortuosity()
+    assert math.isfinite(t) and t >= 0.0
