@@ -501,9 +501,32 @@ class Runner:
 
     def finish(self, state: str = "finished") -> dict:
         """Write the summary, mark the run ``state`` and close the store; the summary."""
-        sim, ctl, writer = self.simulator, self.controller, self.writer
+        writer = self.writer
         if writer is None:  # stopped before the run was registered: nothing to close
             return {}
+        error = None
+        try:
+            summary = self._summary()
+        except Exception as exc:
+            # the run is closed and kept whatever the summary's sums do; a finished run's
+            # failure is raised once its store is closed, an interrupted one's is recorded
+            error = exc
+            summary = {
+                "run_id": writer.run_id,
+                "scenario": self.scenario.name,
+                "simulated_time_s": round(float(self.simulator.t), 3),
+                "summary_error": f"{type(exc).__name__}: {exc}",
+            }
+        writer.finish(state, summary)
+        self.store.close()
+        self.summary = summary
+        if error is not None and state == "finished":
+            raise error
+        return summary
+
+    def _summary(self) -> dict:
+        """The run's summary, from the plant and the counters (see :meth:`finish`)."""
+        sim, ctl, writer = self.simulator, self.controller, self.writer
         wall = time.perf_counter() - self._wall0
         misses = sim.miss_distances()
         manager = getattr(ctl, "manager", None)
@@ -538,9 +561,6 @@ class Runner:
                 for name, v in self._results().items()
             }
             writer.optimiser(self._results())
-        writer.finish(state, summary)
-        self.store.close()
-        self.summary = summary
         return summary
 
     def _steer(self, sp: Setpoints) -> Setpoints:

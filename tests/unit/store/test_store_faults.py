@@ -172,3 +172,31 @@ def test_a_read_only_empty_folder_is_a_clear_error(tmp_path, read_only):
     ro = read_only(empty)
     with pytest.raises(StoreError, match="read-only"):
         RunStore(ro)
+
+
+def test_an_interrupted_run_is_kept_when_its_summary_cannot_be_made(tmp_path, monkeypatch):
+    # a stop at any moment must leave the run interrupted with its samples, even if a sum in
+    # the summary fails on the half-drilled hole; a finished run's failure is still raised
+    r = make_runner("short", tmp_path)
+    r.start()
+    for _ in range(200):
+        r.step()
+
+    def broken():
+        raise ValueError("md must be in range")
+
+    monkeypatch.setattr(r.simulator, "tortuosity", broken)
+    summary = r.finish("interrupted")
+    assert "ValueError" in summary["summary_error"]
+    rs = RunStore(tmp_path, create=False)
+    try:
+        info = rs.runs()[0]
+        assert info["state"] == "interrupted"
+        assert len(rs.log(info["run_id"])) >= 200
+    finally:
+        rs.close()
+    r2 = make_runner("short", tmp_path / "b")
+    r2.start()
+    monkeypatch.setattr(r2.simulator, "tortuosity", broken)
+    with pytest.raises(ValueError, match="md must be"):
+        r2.finish("finished")
