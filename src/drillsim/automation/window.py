@@ -21,8 +21,7 @@ import math
 
 import numpy as np
 
-from drillsim.dynamics import BitRockFriction, lumped_model, point_severity
-from drillsim.dynamics.laws import ConstantSpeed
+from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 
 __all__ = ["OperatingWindow", "predicted_rpm_floor"]
 
@@ -45,7 +44,8 @@ def predicted_rpm_floor(
     """The lowest safe RPM for each WOB, from the torsional model [rev/min].
 
     Severity is simulated for 30 s on the 12-element lumped string at every grid point
-    (:func:`drillsim.dynamics.point_severity`: a stalled bit counts as severe); for
+    (:func:`drillsim.dynamics.point_severity`: a stalled bit counts as severe; the points
+    in threads through :func:`drillsim.dynamics.severity_grid`); for
     each WOB the floor is the lowest grid RPM from which every higher grid RPM is safe
     (``inf`` when none is).
 
@@ -68,11 +68,11 @@ def predicted_rpm_floor(
     model = lumped_model(string, bit_depth, 12)
     wob = np.asarray(wob, dtype=float)
     rpm = np.asarray(rpm, dtype=float)
-    sss = np.empty((wob.size, rpm.size))
-    for i, w in enumerate(wob):
-        law = BitRockFriction(w, bit_diameter, mu * static_ratio, mu, NOMINAL_STRIBECK_RPM)
-        for j, r in enumerate(rpm):
-            sss[i, j] = point_severity(model, ConstantSpeed(r), law, r)
+    # the grid's points are independent runs: in threads, each as a serial call computes it
+    laws = [
+        BitRockFriction(w, bit_diameter, mu * static_ratio, mu, NOMINAL_STRIBECK_RPM) for w in wob
+    ]
+    sss = severity_grid(model, laws, rpm)
     floor = np.full(wob.size, np.inf)
     for i in range(wob.size):
         safe = sss[i] < threshold

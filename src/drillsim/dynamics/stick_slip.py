@@ -35,6 +35,7 @@ from drillsim.dynamics.laws import RPM, ConstantSpeed, StribeckFriction
 __all__ = [
     "SSSMap",
     "point_severity",
+    "severity_grid",
     "sss_map",
     "stick_slip_severity",
     "stick_slip_spectral_energy",
@@ -275,11 +276,58 @@ def sss_map(
     w = as_array("wob", wob, lo=0.0, lo_open=True, unit="N")
     r = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min")
     threshold = as_scalar("threshold", threshold, lo=0.0, lo_open=True)
-    laws = [bit_law(x) for x in w]
+    sev = severity_grid(
+        model,
+        [bit_law(x) for x in w],
+        r,
+        duration=duration,
+        settle=settle,
+        workers=workers,
+        contact_torque=contact_torque,
+    )
+    return SSSMap(w, r, sev, threshold)
+
+
+def severity_grid(
+    model,
+    laws,
+    rpm,
+    *,
+    duration: float = POINT_DURATION,
+    settle: float = 0.5,
+    workers: int | None = None,
+    contact_torque=None,
+) -> np.ndarray:
+    """:func:`point_severity` of every (bit law, surface speed) pair, in parallel [-].
+
+    The points are independent runs of the compiled integrator, which releases the GIL, so
+    they run in threads; each is computed exactly as a serial call would compute it.
+
+    Parameters
+    ----------
+    model : TorsionalModel
+        The string at the current depth.
+    laws : sequence of friction laws
+        One bit law per row (e.g. one per WOB).
+    rpm : array_like
+        Surface speeds, one per column [rev/min], > 0.
+    duration, settle : float
+        As :func:`point_severity` [s], [-].
+    workers : int, optional
+        Threads; all cores by default.
+    contact_torque : float or array_like, optional
+        As :func:`point_severity` [N.m].
+
+    Returns
+    -------
+    numpy.ndarray
+        Severity, shape ``(len(laws), len(rpm))`` [-].
+    """
+    r = np.asarray(rpm, dtype=float)
 
     def one(ij):
         i, j = ij
-        sev = point_severity(
+        return point_severity(
             model,
             ConstantSpeed(float(r[j])),
             laws[i],
@@ -288,11 +336,10 @@ def sss_map(
             settle=settle,
             contact_torque=contact_torque,
         )
-        return i, j, sev
 
-    sev = np.empty((w.size, r.size))
-    jobs = [(i, j) for i in range(w.size) for j in range(r.size)]
+    sev = np.empty((len(laws), r.size))
+    jobs = [(i, j) for i in range(len(laws)) for j in range(r.size)]
     with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-        for i, j, s in pool.map(one, jobs):
+        for (i, j), s in zip(jobs, pool.map(one, jobs), strict=True):
             sev[i, j] = s
-    return SSSMap(w, r, sev, threshold)
+    return sev

@@ -7,6 +7,8 @@ from drillsim.dynamics import (
     PISpeedControl,
     SoftTorque,
     lumped_model,
+    point_severity,
+    severity_grid,
     sss_map,
     stick_slip_severity,
     stick_slip_spectral_energy,
@@ -63,6 +65,18 @@ def test_sss_map_window_and_nearest_safe_point():
     sw, sr = m.nearest_safe(250e3, 40.0)
     assert m.safe[list(wob).index(sw), list(rpm).index(sr)]
     assert m.threshold == 0.5
+
+
+def test_the_threaded_grid_is_the_serial_points_exactly():
+    # threads change where each point runs, never its arithmetic: bit-for-bit equal
+    w, model = well_model()
+    laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in (60e3, 220e3)]
+    rpm = np.array([50.0, 90.0, 160.0])
+    grid = severity_grid(model, laws, rpm, workers=2)
+    serial = [[point_severity(model, ConstantSpeed(r), law, r) for r in rpm] for law in laws]
+    assert grid.shape == (2, 3)
+    assert np.array_equal(grid, np.array(serial))
+    assert grid.max() > grid.min()  # a grid that spans smooth and stick-slip points
 
 
 def test_soft_torque_mitigates_stick_slip():
