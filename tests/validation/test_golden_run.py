@@ -63,7 +63,12 @@ def _compare(got: dict, want: dict) -> None:
     assert got["rows"] == want["rows"]
     if got["digest"] != want["digest"]:
         for t, a, b in zip(want["sample_index"], got["sample"], want["sample"], strict=False):
-            differ = [c for c, x, y in zip(got["columns"], a, b, strict=True) if x != y]
+            # NaN (a channel not read in that state) equals NaN here, as it does in the digest
+            differ = [
+                c
+                for c, x, y in zip(got["columns"], a, b, strict=True)
+                if x != y and not (np.isnan(x) and np.isnan(y))
+            ]
             assert not differ, f"first sampled difference at t = {t} s in {differ}"
         pytest.fail("the log differs between the sampled rows")
     assert got["events"] == want["events"]
