@@ -10,9 +10,10 @@ from __future__ import annotations
 import bisect
 import math
 
+import numba
 import numpy as np
 
-from drillsim.directional.response import advance_direction
+from drillsim.directional.toolface import MAGNETIC_TOOLFACE_BELOW
 from drillsim.trajectory import (
     Survey,
     direction_angles,
@@ -20,10 +21,80 @@ from drillsim.trajectory import (
     unit_tangent,
 )
 
-__all__ = ["STATION_SPACING", "Hole"]
+__all__ = ["STATION_SPACING", "Hole", "extend_kernel"]
 
 #: A station of the drilled path is kept every this much new hole [m].
 STATION_SPACING = 1.0
+_COS_MAGNETIC = math.cos(math.radians(MAGNETIC_TOOLFACE_BELOW))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def extend_kernel(tx, ty, tz, px, py, pz, length, steering_ratio, tool_dls, toolface, walk, drop):
+    """One step of hole growth over plain floats: the new unit tangent and position.
+
+    The tangent turns as :func:`drillsim.directional.advance_direction` turns it (the toolface
+    frame of :func:`drillsim.directional.toolface_frame`, the walk to the right and the drop to
+    the low side, both scaled by ``sin(Inc)``), and the position follows the arc of minimum
+    curvature from the old tangent to the new one::
+
+        p_new = p + (L / 2) RF (t + t_new),    RF = tan(beta / 2) / (beta / 2)
+
+    with ``beta`` the angle between the tangents. The same arithmetic as those vector
+    functions in scalars, compiled, for the step's hot path; it agrees with them to round-off
+    (tested; the sums of squares are taken in order, where numpy's dot may fuse them).
+
+    Parameters
+    ----------
+    tx, ty, tz : float
+        Unit tangent (north, east, down) [-].
+    px, py, pz : float
+        Position of the bit (north, east, TVD) [m].
+    length : float
+        Drilled length [m], >= 0.
+    steering_ratio : float
+        [-], in [0, 1].
+    tool_dls, walk, drop : float
+        [deg/30 m].
+    toolface : float
+        [deg].
+
+    Returns
+    -------
+    tuple of float
+        The new tangent (north, east, down) [-] and position (north, east, TVD) [m].
+    """
+    # the toolface frame: high side, or north projected near vertical (magnetic toolface)
+    horiz = math.hypot(tx, ty)
+    if tz > _COS_MAGNETIC:
+        rx, ry, rz = 1.0 - tx * tx, -tx * ty, -tx * tz
+    else:
+        rx, ry, rz = tx * tz / horiz, ty * tz / horiz, -horiz
+    n = math.sqrt(rx * rx + ry * ry + rz * rz)
+    rx, ry, rz = rx / n, ry / n, rz / n
+    qx, qy, qz = ty * rz - tz * ry, tz * rx - tx * rz, tx * ry - ty * rx  # right of ref
+    # the high side and its right, for the walk and the drop
+    if horiz > 1e-9:
+        hx, hy, hz = tx * tz / horiz, ty * tz / horiz, -horiz
+        wx, wy, wz = ty * hz - tz * hy, tz * hx - tx * hz, tx * hy - ty * hx
+    else:
+        hx, hy, hz = rx, ry, rz
+        wx, wy, wz = qx, qy, qz
+    kappa = math.radians(steering_ratio * tool_dls / 30.0)
+    tf = math.radians(toolface)
+    c, s = math.cos(tf), math.sin(tf)
+    kw = math.radians(walk / 30.0) * horiz
+    kd = math.radians(drop / 30.0) * horiz
+    ox = tx + (kappa * (c * rx + s * qx) + kw * wx - kd * hx) * length
+    oy = ty + (kappa * (c * ry + s * qy) + kw * wy - kd * hy) * length
+    oz = tz + (kappa * (c * rz + s * qz) + kw * wz - kd * hz) * length
+    n = math.sqrt(ox * ox + oy * oy + oz * oz)
+    ux, uy, uz = ox / n, oy / n, oz / n
+    # minimum-curvature step for the course from the old to the new tangent
+    dot = max(-1.0, min(1.0, tx * ux + ty * uy + tz * uz))
+    beta = math.acos(dot)
+    rf = 1.0 if beta < 1e-8 else math.tan(beta / 2) / (beta / 2)
+    f = 0.5 * length * rf
+    return ux, uy, uz, px + f * (tx + ux), py + f * (ty + uy), pz + f * (tz + uz)
 
 
 class Hole:
@@ -71,14 +142,14 @@ class Hole:
         walk, drop : float
             The formation's walk rate and the BHA's drop tendency [deg/30 m].
         """
-        t_new = advance_direction(
-            self.tangent, length, steering_ratio, tool_dls, toolface, walk=walk, drop=drop
-        )
-        # minimum-curvature step for the course from the old to the new tangent
-        dot = max(-1.0, min(1.0, float(self.tangent @ t_new)))
-        beta = math.acos(dot)
-        rf = 1.0 if beta < 1e-8 else math.tan(beta / 2) / (beta / 2)
-        self.position = self.position + 0.5 * length * rf * (self.tangent + t_new)
+        t, p = self.tangent, self.position
+        ux, uy, uz, px, py, pz = extend_kernel(
+            float(t[0]), float(t[1]), float(t[2]), float(p[0]), float(p[1]), float(p[2]),
+            float(length), float(steering_ratio), float(tool_dls), float(toolface),
+            float(walk), float(drop),
+        )  # fmt: skip
+        t_new = np.array((ux, uy, uz))
+        self.position = np.array((px, py, pz))
         self.tangent = t_new
         self.depth += length
         if self.depth - self.md[-1] >= STATION_SPACING or self.depth >= self.total_depth:
