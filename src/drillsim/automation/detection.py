@@ -66,7 +66,7 @@ class StickSlipMonitor:
 
     def update(self, bit_rpm: float, surface_rpm: float) -> float:
         """Take one reading of the bit and surface speeds [rev/min]; the SSS [-]."""
-        if not (np.isfinite(bit_rpm) and surface_rpm > 1.0):
+        if not (math.isfinite(bit_rpm) and surface_rpm > 1.0):
             self.reset()
             return 0.0
         self._bit.append(bit_rpm)
@@ -74,7 +74,9 @@ class StickSlipMonitor:
         if len(self._bit) < self._bit.maxlen:
             self.value = 0.0
         else:
-            self.value = (max(self._bit) - min(self._bit)) / (2.0 * float(np.mean(self._surf)))
+            # the mean surface speed: an exactly rounded sum (fsum), not an array per reading
+            mean = math.fsum(self._surf) / len(self._surf)
+            self.value = (max(self._bit) - min(self._bit)) / (2.0 * mean)
         return self.value
 
 
