@@ -116,6 +116,7 @@ class DirectionalDriller:
         self.active_plan = self.plan
         self._active_md = self._plan_md
         self._active_pos = self._plan_pos
+        self._target_cache = None  # (path, course index, (inc, azi)) of _attitude_target
         self.events: list = []
         self._last_md = None
         self._pi = PIAttitudeController(*PI_GAINS, self.tool_dls)
@@ -229,10 +230,17 @@ class DirectionalDriller:
         """The active plan's direction at ``lookahead`` m ahead of the bit (inc, azi) [deg]."""
         md = min(m.hole_depth + lookahead, float(self._active_md[-1]))
         k = min(int(np.searchsorted(self._active_md, md)), self._active_md.size - 1)
+        # the direction of one course of the path: it changes only when the look-ahead point
+        # enters the next course (a metre) or the path is re-planned, not every step
+        cached = self._target_cache
+        if cached is not None and cached[0] is self._active_pos and cached[1] == k:
+            return cached[2]
         j = max(k - 1, 0)
         d = self._active_pos[k] - self._active_pos[j] if k > j else np.array([0.0, 0.0, 1.0])
         d = d / np.linalg.norm(d)
-        return direction_angles(d)
+        angles = direction_angles(d)
+        self._target_cache = (self._active_pos, k, angles)
+        return angles
 
     def _steer_feedback(self, m: Measurements):
         sv = self._survey
