@@ -476,10 +476,7 @@ class Simulator:
         ):
             flow = req
         else:
-            flow, _ = self.pumps.limit_flow(
-                req,
-                lambda q: self.circulation.standpipe_pressure(q, rop=self.rop),
-            )
+            flow, _ = self.pumps.limit_flow(req, self.circulation.standpipe_pressure_at(self.rop))
             circ = self.circulation.solve(flow, rop=self.rop, check=False)
             st.clipped.append("flow")
         st.flow = flow

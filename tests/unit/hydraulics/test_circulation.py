@@ -176,3 +176,17 @@ def test_the_pumps_quick_standpipe_pressure_is_the_solved_one():
     for flow, rop in [(0.03, 0.0), (0.036, 0.01), (0.05, 0.02), (0.0, 0.0)]:
         solved = system.solve(flow, rop=rop).standpipe_pressure
         assert system.standpipe_pressure(flow, rop=rop) == solved
+
+
+def test_the_kept_friction_sums_are_the_documented_functions_bit_for_bit():
+    # what a system keeps per flow rate -- the nozzles' drop and the sums of the section
+    # losses -- is what the public function and numpy's sum give, to the last bit, at any rate
+    w, s = system()
+    tfa = total_flow_area(w.nozzle_diameters)
+    for flow in np.linspace(0.005, 0.06, 23):
+        r = s.solve(float(flow), rop=0.01)
+        assert r.bit == bit_nozzle_pressure_drop(float(flow), w.mud_density, tfa)
+        assert r.string == float(np.sum(r.pipe_loss))
+        assert r.annulus == float(np.sum(r.annulus_loss))
+        assert r.tool_joints_in == float(np.sum(r.tool_joint_in_loss))
+        assert r.tool_joints_out == float(np.sum(r.tool_joint_out_loss))
