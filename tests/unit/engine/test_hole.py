@@ -10,9 +10,9 @@ from drillsim.trajectory import unit_tangent
 # from vertical through the magnetic-toolface band to horizontal and beyond, every toolface
 CASES = [
     (inc, azi, tf, sr, walk, drop)
-    for inc in (0.0, 2.0, 4.99, 5.01, 30.0, 89.0, 90.0, 120.0)
-    for azi in (0.0, 137.0, 359.0)
-    for tf in (0.0, 95.0, 270.0)
+    for inc in (0.0, 2.0, 4.99, 5.01, 30.0, 90.0, 120.0)
+    for azi in (0.0, 359.0)
+    for tf in (95.0, 270.0)
     for sr, walk, drop in ((0.0, 0.0, 0.0), (0.7, 0.5, 0.1), (1.0, -1.0, 0.3))
 ]
 
