@@ -106,9 +106,12 @@ def test_an_independent_listener_reads_the_stream_equal_to_the_log(tmp_path):
     while runner.simulator.hole_depth < 1232.0:  # past the first survey station (28.5 m)
         runner.step()
     runner.finish()
-    t0 = time.perf_counter()
-    while stream.sent > len(frames) + stream.dropped and time.perf_counter() - t0 < 20:
-        time.sleep(0.05)
+    # until the listener has had everything: its count stands still for half a second (the
+    # stream's `sent` also counts what was queued for the listener that went away)
+    t0, seen = time.perf_counter(), -1
+    while len(frames) != seen and time.perf_counter() - t0 < 20:
+        seen = len(frames)
+        time.sleep(0.5)
     stop.set()
     stream.close()
     assert stream.dropped == 0
