@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from scipy import optimize
+from scipy import linalg, optimize
 
 from drillsim.hydraulics import (
     HerschelBulkley,
@@ -69,11 +69,14 @@ def _annulus_flow_numerical(g_over_mu, wall_velocity, ri, ro, n=4001):
     r = np.linspace(ri, ro, n)
     h = r[1] - r[0]
     rp, rm = r[1:-1] + h / 2, r[1:-1] - h / 2
-    main = -(rp + rm) / h**2
-    a = np.diag(main) + np.diag(rp[:-1] / h**2, 1) + np.diag(rm[1:] / h**2, -1)
+    # the tridiagonal system in banded form (upper, main, lower diagonals)
+    bands = np.zeros((3, n - 2))
+    bands[0, 1:] = rp[:-1] / h**2
+    bands[1] = -(rp + rm) / h**2
+    bands[2, :-1] = rm[1:] / h**2
     b = -g_over_mu * r[1:-1]
     b[0] -= rm[0] / h**2 * wall_velocity
-    u = np.concatenate([[wall_velocity], np.linalg.solve(a, b), [0.0]])
+    u = np.concatenate([[wall_velocity], linalg.solve_banded((1, 1), bands, b), [0.0]])
     return np.trapezoid(2 * np.pi * r * u, r)
 
 
