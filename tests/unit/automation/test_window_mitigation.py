@@ -7,6 +7,7 @@ import pytest
 
 from drillsim.automation import MitigationManager, OperatingWindow, predicted_rpm_floor
 from drillsim.automation.detection import StickSlipMonitor
+from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 from drillsim.wells.default import default_well
 
 
@@ -47,6 +48,23 @@ def test_predicted_floor_rises_with_wob():
     # stick-slip where the field finds it: more WOB needs more RPM to stay smooth
     assert floor[0] <= floor[1] <= floor[2]
     assert floor[0] < floor[2]
+
+
+def test_predicted_floor_is_the_whole_grids_floor():
+    # the rows stop at their first severe point from the top: the floor is the one the whole
+    # simulated grid gives, to the bit (the same points, computed the same way)
+    well = default_well()
+    wob = np.array([40e3, 120e3, 200e3, 280e3])
+    rpm = np.array([30.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+    mu = 0.72
+    floor = predicted_rpm_floor(well.string, 2500.0, well.bit_diameter, mu, wob, rpm)
+    model = lumped_model(well.string, 2500.0, 12)
+    laws = [BitRockFriction(w, well.bit_diameter, 1.6 * mu, mu, 30.0) for w in wob]
+    safe = severity_grid(model, laws, rpm) < 0.5
+    for i in range(wob.size):
+        above = [j for j in range(rpm.size) if safe[i, j:].all()]
+        assert floor[i] == (rpm[above[0]] if above else np.inf)
+    assert np.isfinite(floor).any() and (floor > rpm[0]).any()  # a floor inside the grid
 
 
 def test_protocol_steps_dwell_and_recovery():
