@@ -13,7 +13,67 @@ from drillsim._validate import as_scalar
 from drillsim.drillstring import G
 from drillsim.mechanics.sheaves import hoisting_efficiency
 
-__all__ = ["Drawworks", "MudPumps", "TopDrive", "stopping_distance"]
+__all__ = ["FLOW_RESOLUTION", "Drawworks", "MudPumps", "TopDrive", "stopping_distance"]
+
+#: Resolution of the pumps' limited flow, a share of the request [-] (2^-30: what thirty
+#: halvings of the request give; a flow meter reads to about 1e-3).
+FLOW_RESOLUTION = 2.0**-30
+
+
+def _warm_search(margin, near: float, q: float, tol: float, max_evals: int = 60):
+    """The largest flow in ``(0, q)`` with ``margin >= 0``, to ``tol``, searched from ``near``.
+
+    A bracket is widened from ``near`` (steps growing 8x from ``1e-4 q``) until the margin
+    changes sign, then closed by the Illinois variant of regula falsi; the fitting end is
+    returned. None when it takes more than ``max_evals`` evaluations (the caller bisects).
+    """
+    evals = 1
+    g_near = margin(near)
+    d = 1e-4 * q
+    if g_near >= 0.0:
+        lo, g_lo = near, g_near
+        while True:
+            x = min(lo + d, q)
+            g = margin(x)
+            evals += 1
+            if g < 0.0:
+                hi, g_hi = x, g
+                break
+            if x >= q or evals > max_evals:
+                return None
+            lo, g_lo, d = x, g, 8.0 * d
+    else:
+        hi, g_hi = near, g_near
+        while True:
+            x = max(hi - d, 0.0)
+            g = margin(x)
+            evals += 1
+            if g >= 0.0:
+                lo, g_lo = x, g
+                break
+            if x <= 0.0 or evals > max_evals:
+                return None
+            hi, g_hi, d = x, g, 8.0 * d
+    side = 0
+    while hi - lo > tol:
+        if evals > max_evals:
+            return None
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)  # g_lo >= 0 > g_hi: inside the bracket
+        # never closer to an end than half the resolution: progress, and an end that moves
+        x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)
+        g = margin(x)
+        evals += 1
+        if g >= 0.0:
+            lo, g_lo = x, g
+            if side == 1:
+                g_hi *= 0.5  # Illinois: the end kept twice has its value halved
+            side = 1
+        else:
+            hi, g_hi = x, g
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+    return lo
 
 
 def stopping_distance(
@@ -121,23 +181,40 @@ class MudPumps:
     max_flow: float
     max_power: float
 
-    def limit_flow(self, flow: float, pressure_at_flow) -> tuple[float, bool]:
+    def limit_flow(self, flow: float, pressure_at_flow, near: float | None = None):
         """Flow the pumps can give [m^3/s] and whether they clipped the request.
 
         ``pressure_at_flow(q)`` is the standpipe pressure the circulating system needs at
-        ``q`` [Pa]; the flow is reduced (bisection) until pressure and hydraulic power fit.
+        ``q`` [Pa]. When the request does not fit the pumps' pressure and hydraulic power,
+        the flow is the largest that does, to :data:`FLOW_RESOLUTION` of the request: a flow
+        that fits with one a resolution above it that does not.
+
+        ``near`` [m^3/s], the last step's limited flow, starts the search there: a bracket
+        widened from it, closed by regula falsi (Illinois), takes a handful of evaluations
+        where bisection from zero takes thirty. Without it, or when the bracket fails, the
+        search is bisection over ``[0, flow]``.
         """
         q = min(max(flow, 0.0), self.max_flow)
         clipped = q != flow
+        p_max, w_max = self.max_pressure, self.max_power
 
         def fits(x):
             p = pressure_at_flow(x)
-            return p <= self.max_pressure and p * x <= self.max_power
+            return p <= p_max and p * x <= w_max
+
+        def margin(x):  # >= 0 where the flow fits: the pressure left under the tighter limit
+            p = pressure_at_flow(x)
+            return (p_max if x <= 0.0 else min(p_max, w_max / x)) - p
 
         if q > 0 and not fits(q):
-            lo, hi = 0.0, q
-            for _ in range(30):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if fits(mid) else (lo, mid)
-            q, clipped = lo, True
+            found = None
+            if near is not None and 0.0 < near < q:
+                found = _warm_search(margin, near, q, q * FLOW_RESOLUTION)
+            if found is None:  # thirty halvings of [0, q]: a resolution of q 2^-30
+                lo, hi = 0.0, q
+                for _ in range(30):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (mid, hi) if fits(mid) else (lo, mid)
+                found = lo
+            q, clipped = found, True
         return q, clipped

@@ -258,6 +258,7 @@ class Simulator:
         self._soft_key = None
         self._stick_slip_phase = 0.0
         self._underbalanced = False
+        self._pumps_flow = None  # the last step's flow when the pumps limited it [m^3/s]
         self.done = False
         self._last_meas = None
         return self.step(Setpoints(on_bottom=False))
@@ -476,9 +477,13 @@ class Simulator:
         ):
             flow = req
         else:
-            flow, _ = self.pumps.limit_flow(req, self.circulation.standpipe_pressure_at(self.rop))
+            # searched from the last step's limited flow, which the next one is close to
+            flow, _ = self.pumps.limit_flow(
+                req, self.circulation.standpipe_pressure_at(self.rop), near=self._pumps_flow
+            )
             circ = self.circulation.solve(flow, rop=self.rop, check=False)
             st.clipped.append("flow")
+        self._pumps_flow = flow if flow != req else None
         st.flow = flow
         st.circulation = circ
         self.flow = flow
