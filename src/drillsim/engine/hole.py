@@ -32,10 +32,10 @@ _COS_MAGNETIC = math.cos(math.radians(MAGNETIC_TOOLFACE_BELOW))
 def extend_kernel(tx, ty, tz, px, py, pz, length, steering_ratio, tool_dls, toolface, walk, drop):
     """One step of hole growth over plain floats: the new unit tangent and position.
 
-    The tangent turns as :func:`drillsim.directional.advance_direction` turns it (the toolface
-    frame of :func:`drillsim.directional.toolface_frame`, the walk to the right and the drop to
-    the low side, both scaled by ``sin(Inc)``), and the position follows the arc of minimum
-    curvature from the old tangent to the new one::
+    The tangent turns as :func:`drillsim.directional.response.advance_direction` turns it (the
+    toolface frame of :func:`drillsim.directional.toolface.toolface_frame`, the walk to the
+    right and the drop to the low side, both scaled by ``sin(Inc)``), and the position follows
+    the arc of minimum curvature from the old tangent to the new one::
 
         p_new = p + (L / 2) RF (t + t_new),    RF = tan(beta / 2) / (beta / 2)
 
