@@ -26,6 +26,10 @@ def _warm_search(margin, near: float, q: float, tol: float, max_evals: int = 60)
     A bracket is widened from ``near`` (steps growing 8x from ``1e-4 q``) until the margin
     changes sign, then closed by the Illinois variant of regula falsi; the fitting end is
     returned. None when it takes more than ``max_evals`` evaluations (the caller bisects).
+    The first step is 1e-4 of the request because the limited flow moves by less than that
+    from one 1 s step to the next (the ROP's cuttings and the hole's few centimetres); 8x
+    reaches any flow in ``(0, q)`` within six widenings; ``max_evals`` is twice the
+    bisection's thirty, a budget a pathological margin cannot exceed.
     """
     evals = 1
     g_near = margin(near)
@@ -189,7 +193,7 @@ class MudPumps:
         the flow is the largest that does, to :data:`FLOW_RESOLUTION` of the request: a flow
         that fits with one a resolution above it that does not.
 
-        ``near`` [m^3/s], the last step's limited flow, starts the search there: a bracket
+        ``near`` [m^3/s], the last step's flow, starts the search there: a bracket
         widened from it, closed by regula falsi (Illinois), takes a handful of evaluations
         where bisection from zero takes thirty. Without it, or when the bracket fails, the
         search is bisection over ``[0, flow]``.

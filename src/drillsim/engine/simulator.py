@@ -258,7 +258,6 @@ class Simulator:
         self._soft_key = None
         self._stick_slip_phase = 0.0
         self._underbalanced = False
-        self._pumps_flow = None  # the last step's flow when the pumps limited it [m^3/s]
         self.done = False
         self._last_meas = None
         return self.step(Setpoints(on_bottom=False))
@@ -477,13 +476,14 @@ class Simulator:
         ):
             flow = req
         else:
-            # searched from the last step's limited flow, which the next one is close to
+            # searched from the last step's flow, which the limited flow stays close to
             flow, _ = self.pumps.limit_flow(
-                req, self.circulation.standpipe_pressure_at(self.rop), near=self._pumps_flow
+                req,
+                lambda q: self.circulation.standpipe_pressure(q, rop=self.rop),
+                near=self.flow,
             )
             circ = self.circulation.solve(flow, rop=self.rop, check=False)
             st.clipped.append("flow")
-        self._pumps_flow = flow if flow != req else None
         st.flow = flow
         st.circulation = circ
         self.flow = flow

@@ -51,8 +51,9 @@ __all__ = [
 #: Wall roughness inside pipe and cased hole, and in open hole [m] (seed 5).
 ROUGHNESS_CASED = 3e-4
 ROUGHNESS_OPEN = 3e-3
-#: Flow rates whose friction a circulating system keeps (then it starts again) [-].
-_FRICTION_RATES = 256
+#: Flow rates whose friction a circulating system keeps (then it starts again) [-]: the
+#: pumps' flow search tries a handful of new rates a step, the requested rate recurs.
+_FRICTION_RATES = 64
 
 
 @dataclass(frozen=True)
@@ -466,7 +467,7 @@ class CirculatingSystem:
             pipe_loss, ann_loss, tj_in, tj_out = out[:4]
             # the arrays' own sums are np.sum's reduction without its dispatch, and the
             # nozzles' drop is bit_nozzle_pressure_drop's arithmetic on floats (both tested
-            # equal): a pump search computes a few new rates every step
+            # equal): a pump search computes new rates every step
             hit = (
                 out,
                 float(pipe_loss.sum()),
@@ -476,8 +477,6 @@ class CirculatingSystem:
                 float(self.surface.pressure_loss(q, rho)),
                 _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
             )
-            # a pump search tries about thirty rates a step, most of them again the next step:
-            # room for many steps' rates, bounded
             if len(self._friction) >= _FRICTION_RATES:
                 self._friction.clear()
             self._friction[q] = hit
@@ -491,33 +490,10 @@ class CirculatingSystem:
         What ``solve(flow_rate, rop=rop, check=False).standpipe_pressure`` gives, term by term
         in the same order, without building the result: the pumps' flow search calls it.
         """
-        return self.standpipe_pressure_at(rop, cuttings_density)(flow_rate)
-
-    def standpipe_pressure_at(self, rop: float = 0.0, cuttings_density: float = 2600.0):
-        """The standpipe pressure at one ROP [m/s] as a function of the flow rate alone.
-
-        Returns ``pressure(flow_rate [m^3/s]) -> Pa``, what :meth:`standpipe_pressure` gives,
-        bit for bit (the same terms in the same order), with the ROP's cuttings terms worked
-        out once: the pumps' flow search asks for thirty rates a step.
-        """
-        d_hole = float(self.hole[-1])
-        # _cuttings_phi's and _cuttings_head's arithmetic, the parts without the flow first
-        made = rop * math.pi / 4.0 * d_hole * d_hole
-        excess = cuttings_density - self.mud_density
-        tvd_bit = max(float(self.tvd_edges[-1]), 0.0)
-        drive_fn = self.drive_pressure_drop if callable(self.drive_pressure_drop) else None
-        drive_fixed = 0.0 if drive_fn is not None else float(self.drive_pressure_drop)
-        kept, friction_at = self._friction, self._friction_at
-
-        def pressure(q: float) -> float:
-            hit = kept.get(q) or friction_at(q)
-            _, string, tj_in_sum, annulus, tj_out_sum, surface, bit = hit
-            drive = float(drive_fn(q)) if drive_fn is not None else drive_fixed
-            phi = made / (made + 1.0 * q) if q > 0 and made > 0 else 0.0
-            cut = phi * excess * G * tvd_bit
-            return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
-
-        return pressure
+        q = flow_rate
+        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
+        drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
+        return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
 
     def _load_terms(self, q, rop, cuttings_density, transport_ratio, check):
         """What changes every call at a flow: the drive's drop [Pa] (a motor's follows its
