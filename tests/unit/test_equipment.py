@@ -17,6 +17,15 @@ def kinked(q):
     return smooth(q) + (8e5 if q > 0.021 else 0.0)
 
 
+#: Where each curve meets the pumps' 300 bar, by hand: 2e5 + 2.4e10 q^1.8 = 300e5 (and 8 bar
+#: less above the kink, which the answer is past); the power there (about 0.73 MW) is under
+#: the 1.2 MW rating, so the pressure binds.
+BOUNDARY = {
+    smooth: ((300e5 - 2e5) / 2.4e10) ** (1 / 1.8),
+    kinked: ((300e5 - 2e5 - 8e5) / 2.4e10) ** (1 / 1.8),
+}
+
+
 def counted(f):
     calls = []
 
@@ -53,6 +62,7 @@ def test_a_request_that_fits_is_delivered_unclipped():
 def test_without_a_start_the_search_is_the_bisection(curve):
     q, clipped = PUMPS.limit_flow(0.05, curve)
     assert clipped and q == bisection(PUMPS, 0.05, curve)
+    assert q == pytest.approx(BOUNDARY[curve], abs=2 * 0.05 * FLOW_RESOLUTION)
 
 
 @pytest.mark.parametrize("curve", [smooth, kinked])
@@ -67,6 +77,8 @@ def test_from_a_start_the_largest_fitting_flow_to_the_resolution(curve, near):
     assert fits(PUMPS, curve, q) and not fits(PUMPS, curve, q + 2 * tol)
     # the same flow as the bisection, to the resolution both work to
     assert q == pytest.approx(bisection(PUMPS, flow, curve), abs=2 * tol)
+    # and the flow the curve's closed form gives
+    assert q == pytest.approx(BOUNDARY[curve], abs=2 * tol)
 
 
 def test_the_power_limit_binds_when_it_is_the_tighter():
