@@ -2,7 +2,9 @@
 
 import pandas as pd
 import pytest
+import yaml
 
+from drillsim.scenario import scenario_yaml
 from drillsim.sweep import (
     SweepError,
     load_spec,
@@ -75,9 +77,22 @@ def test_a_failing_run_is_recorded_not_raised(tmp_path):
     assert row["run_index"] == 3 and row["error"].startswith("ScenarioError")
 
 
+def _fifty_metre_well(folder):
+    """The ``short`` well cut to 55 m below the shoe (its target 50 m under the kickoff): what
+    is tested here is the sweep's machinery, eight runs of it take a third of the time."""
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "short-55m"
+    data["well"]["targets"][0].update(tvd="1250 m", north="1 m", east="0.5 m")
+    data["well"]["hold_after"] = "5 m"
+    path = folder / "short-55m.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
 def test_eight_short_runs_on_a_local_cluster_and_the_report(tmp_path):
     seen = []
-    df = run_sweep(SPEC, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
+    spec = {**SPEC, "scenario": _fifty_metre_well(tmp_path)}
+    df = run_sweep(spec, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
     assert len(df) == 8 and (df["error"] == "").all()
     assert df["td_reached"].all()
     assert seen[-1] == (8, 8)
@@ -87,11 +102,11 @@ def test_eight_short_runs_on_a_local_cluster_and_the_report(tmp_path):
     assert (tmp_path / "runs" / "run-0007").is_dir()
     # a rerun finds everything done and runs nothing
     seen.clear()
-    run_sweep(SPEC, tmp_path, workers=1, progress=lambda d, n: seen.append((d, n)))
+    run_sweep(spec, tmp_path, workers=1, progress=lambda d, n: seen.append((d, n)))
     assert seen == [(8, 8)]
     page = sweep_report(tmp_path).read_text()
     assert "Spearman" in page and page.count("<img") == 3
     # another sweep in the same folder is refused
     with pytest.raises(SweepError, match="another sweep"):
-        run_sweep({**SPEC, "seed": 9}, tmp_path)
+        run_sweep({**spec, "seed": 9}, tmp_path)
     assert len(read_results(tmp_path)) == 8

@@ -14,20 +14,26 @@ from drillsim.scenario import load_scenario
 from drillsim.store import RunStore
 
 
-def _run(folder, seed):
+def _digest(values: np.ndarray) -> str:
+    return hashlib.sha256(np.ascontiguousarray(values, dtype=np.float64)).hexdigest()
+
+
+def _run(folder, seed, max_time=None):
     sc = load_scenario("short")
     data = sc.model_dump()
     data["simulation"]["seed"] = seed
+    if max_time is not None:
+        data["simulation"]["max_time"] = max_time
     res = run_scenario(load_scenario(data), folder, driller="auto")
     store = RunStore(folder)
     try:
         log = store.log(res.run_id)
-        digest = hashlib.sha256(np.ascontiguousarray(log.to_numpy(dtype=np.float64))).hexdigest()
+        values = log.to_numpy(dtype=np.float64)
         events = store.events(res.run_id)
         recorded_seed = store.runs()[-1]["seed"]
     finally:
         store.close()
-    return digest, list(log.columns), events, recorded_seed
+    return _digest(values), list(log.columns), events, recorded_seed, values
 
 
 def test_same_seed_same_log_bit_for_bit(tmp_path):
@@ -37,5 +43,10 @@ def test_same_seed_same_log_bit_for_bit(tmp_path):
     assert a[0] == b[0]  # every channel, every sample, to the last bit
     assert a[2] == b[2]  # the same events at the same times
     assert a[3] == b[3] == 5  # the seed is recorded with the run
-    c = _run(tmp_path / "c", 6)
-    assert c[0] != a[0]  # the sensors' noise follows the seed
+    # another seed: its first hour (the whole well is not needed to tell the noise apart)
+    # against the same hour of the first run
+    c = _run(tmp_path / "c", 6, max_time=3600.0)
+    n = len(c[4])
+    assert 0 < n < len(a[4])
+    assert _digest(a[4][:n]) == _digest(b[4][:n])
+    assert c[0] != _digest(a[4][:n])  # the sensors' noise follows the seed

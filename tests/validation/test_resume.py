@@ -145,7 +145,10 @@ def _kill_and_resume(folder, delay: float):
 
 def test_sigkill_then_resume_gives_the_same_summary(reference, tmp_path):
     summary, log, _ = reference
-    delay = float(np.random.default_rng().uniform(0.2, 2.5))  # a random moment of the run
+    # a random moment of the run: within the first second after its first checkpoint (a
+    # checkpoint every CHECKPOINT_EVERY = 1 s of wall time), so that the kill comes before the
+    # run's end however fast the machine drills the short well (about 4 s on two cores)
+    delay = float(np.random.default_rng().uniform(0.0, 1.0))
     got, before, after = _kill_and_resume(tmp_path, delay)
     assert _stable({k: v for k, v in got.items() if k != "outputs"}) == _stable(summary), delay
     # nothing recorded before the kill is lost: its rows are all there, unchanged

@@ -60,6 +60,8 @@ def _run_in_process(store):
             "drillsim.cli",
             "run",
             "short",
+            "--driller",
+            "roadmap",  # what is tested is the store's sharing, not the driller
             "--no-exports",
             "--store",
             str(store),
