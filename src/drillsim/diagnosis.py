@@ -35,6 +35,7 @@ Koederitz, SPE 92194, 2005).
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, field
 
@@ -44,6 +45,24 @@ from drillsim._validate import as_scalar
 from drillsim.indicators import depth_of_cut, drilling_strength, mechanical_specific_energy
 
 __all__ = ["CLASSES", "Diagnosis", "DysfunctionClassifier"]
+
+
+def _median(values) -> float:
+    """:func:`numpy.median` of a few floats, on floats: the middle value of the sorted
+    values, or the mean of the two middle ones ``(a + b) / 2`` (numpy's own arithmetic);
+    NaN if any value is NaN, as numpy's."""
+    s = sorted(values)
+    if not s or any(v != v for v in s):
+        return math.nan
+    h = len(s) // 2
+    return s[h] if len(s) % 2 else (s[h - 1] + s[h]) / 2.0
+
+
+def _column_medians(rows) -> np.ndarray:
+    """The median of each column of a sequence of equal-length tuples (``np.median(...,
+    axis=0)``)."""
+    return np.array([_median(col) for col in zip(*rows, strict=True)])
+
 
 CLASSES = ("normal", "formation_harder", "formation_softer", "wear_or_balling", "vibration")
 
@@ -146,15 +165,16 @@ class DysfunctionClassifier:
         if self._base_med is None:
             self._base.append(sample)
             if len(self._base) >= self.baseline_size:
-                self._base_med = np.median(np.array(self._base), axis=0)
+                self._base_med = _column_medians(self._base)
             return self._last
         self._recent.append(sample)
         if len(self._recent) < self.window:
             return self._last
-        arr = np.array(self._recent)
-        med = np.median(arr, axis=0)
+        # every 10 s of drilling, on 30 samples: the medians on floats, not arrays
+        med = _column_medians(self._recent)
         rel = med / self._base_med - 1.0
-        mad = np.median(np.abs(arr[:, 0] - med[0]))
+        m0 = float(med[0])
+        mad = _median([abs(row[0] - m0) for row in self._recent])
         cv = 1.4826 * mad / med[0]
         raw = self._raw_label(rel, cv)
         if raw == self._candidate:

@@ -5,6 +5,7 @@ import pytest
 
 from drillsim.bit import mse_rop, pessier_torque, wear_function, worn_bit_torque
 from drillsim.diagnosis import CLASSES, DysfunctionClassifier
+from drillsim.indicators import mechanical_specific_energy
 
 D = 0.2159  # bit diameter [m]
 
@@ -55,6 +56,25 @@ def test_evidence_is_reported(rng):
     clf = DysfunctionClassifier(D)
     d = clf.classify(*synthetic("formation_harder", rng))[-1]
     assert set(d.evidence) >= {"mse", "ds", "mse_ds", "doc", "mse_cv"}
+
+
+@pytest.mark.parametrize(("baseline", "window"), [(60, 30), (61, 31)])
+def test_evidence_medians_are_the_samples_medians(rng, baseline, window):
+    # even and odd counts: the baseline and window medians and the MSE scatter
+    # (1.4826 MAD / median) are numpy's of the samples fed, to the last bit
+    wob, rpm, tob, rop = synthetic("normal", rng, n=baseline + window)
+    clf = DysfunctionClassifier(D, window=window, baseline=baseline)
+    d = clf.classify(wob, rpm, tob, rop)[-1]
+    mse = np.array(
+        [mechanical_specific_energy(*x, D) for x in zip(wob, rpm, tob, rop, strict=True)],
+        dtype=float,
+    )
+    base, recent = mse[:baseline], mse[baseline:]
+    med = np.median(recent)
+    assert d.evidence["mse_base"] == np.median(base)
+    assert d.evidence["mse"] == med / np.median(base) - 1.0
+    assert d.evidence["mse_cv"] == 1.4826 * np.median(np.abs(recent - med)) / med
+    assert d.evidence["rop_base"] == np.median(rop[:baseline])
 
 
 def test_formation_change_rebaselines(rng):

@@ -536,8 +536,8 @@ class AutoDriller:
         wob_lo, wob_hi, rpm_lo, rpm_hi = box
         wob_hi_road = road.wob_max if road.wob_max is not None else math.inf
         amp = self.esc.amplitude
-        lo = np.array([wob_lo, rpm_lo])
-        hi = np.array([wob_hi, rpm_hi])
+        lo = (wob_lo, rpm_lo)
+        hi = (wob_hi, rpm_hi)
 
         def project(u):
             return self.window.project(u, amp)

@@ -102,6 +102,11 @@ class ExtremumSeeker:
         self.omega_h = (
             2.0 * math.pi / as_scalar("hpf_period", hpf_period, lo=0.0, lo_open=True, unit="s")
         )
+        # the constants of each input as floats, for the step's arithmetic on floats: the
+        # amplitudes, frequencies and phases are fixed once the seeker is built
+        self._inputs = tuple(
+            zip(self.omega.tolist(), self.phase.tolist(), self.amplitude.tolist(), strict=True)
+        )
         self.estimate = np.zeros_like(p)
         self.reset(np.zeros_like(p))
 
@@ -154,8 +159,11 @@ class ExtremumSeeker:
         j = float(objective)
         if not math.isfinite(j):
             raise ValueError(f"objective must be finite, got {objective!r}")
-        lo = np.asarray(lo, dtype=float)
-        hi = np.asarray(hi, dtype=float)
+        # one control period on floats, input by input: a handful of inputs, where array
+        # arithmetic would spend its time building arrays of two values; every operation is
+        # the IEEE operation the array form applies elementwise, in the same order
+        lo = [float(x) for x in lo]
+        hi = [float(x) for x in hi]
         if self._eta is None:
             self._eta = j
         if self._jref is None:
@@ -164,27 +172,49 @@ class ExtremumSeeker:
         # J_ref: |J| low-passed over 600 s, slower than every perturbation period it scales
         self._jref += min(dt / 600.0, 1.0) * (max(abs(j), 1e-12) - self._jref)
         j_hp = j - self._eta
-        demod = j_hp * np.sin(self.omega * self.t - self.phase)
-        self.xi += min(self.omega_l * dt, 1.0) * (demod - self.xi)
-        self.gradient = 2.0 * self.xi / self.amplitude
-        span = np.maximum(hi - lo, 1e-12)
-        self.estimate = self.estimate + self.gain * span**2 * self.gradient / self._jref * dt
-        self.estimate = self._project(self.estimate, lo, hi, project)
+        a_l = min(self.omega_l * dt, 1.0)
+        t, gain, jref = self.t, self.gain, self._jref
+        xi, gradient, estimate = [], [], []
+        for (om, ph, amp), x, e, lo_i, hi_i in zip(
+            self._inputs, self.xi.tolist(), self.estimate.tolist(), lo, hi, strict=True
+        ):
+            demod = j_hp * math.sin(om * t - ph)
+            x = x + a_l * (demod - x)
+            g = 2.0 * x / amp
+            span = max(hi_i - lo_i, 1e-12)
+            xi.append(x)
+            gradient.append(g)
+            estimate.append(e + gain * (span * span) * g / jref * dt)
+        self.xi = np.array(xi)
+        self.gradient = np.array(gradient)
+        self.estimate = self._project(estimate, lo, hi, project)
         self.objective = j
-        self.t += dt
-        u = self.current
-        return np.minimum(np.maximum(u, lo), hi)
+        self.t = t = t + dt
+        # the inputs to apply (:attr:`current`), clipped to the box
+        return np.array(
+            [
+                min(max(e + amp * math.sin(om * t), lo_i), hi_i)
+                for (om, _, amp), e, lo_i, hi_i in zip(
+                    self._inputs, self.estimate.tolist(), lo, hi, strict=True
+                )
+            ]
+        )
 
     def _project(self, u, lo, hi, project):
-        inner_lo = np.minimum(lo + self.amplitude, 0.5 * (lo + hi))
-        inner_hi = np.maximum(hi - self.amplitude, 0.5 * (lo + hi))
-        u = np.minimum(np.maximum(u, inner_lo), inner_hi)
+        """``u`` into ``[lo + a, hi - a]`` (each bound no further in than the box's middle),
+        then through ``project``; lo, hi are sequences of floats."""
+        out = []
+        for u_i, (_, _, amp), lo_i, hi_i in zip(u, self._inputs, lo, hi, strict=True):
+            mid = 0.5 * (lo_i + hi_i)
+            inner_lo = min(lo_i + amp, mid)
+            inner_hi = max(hi_i - amp, mid)
+            out.append(min(max(float(u_i), inner_lo), inner_hi))
         if project is not None:
-            u = np.asarray(project(u), dtype=float)
-        return u
+            return np.asarray(project(out), dtype=float)
+        return np.array(out)
 
     def constrain(self, lo, hi, project=None) -> None:
         """Project the estimate into a new window without stepping (the window moved)."""
         self.estimate = self._project(
-            self.estimate, np.asarray(lo, float), np.asarray(hi, float), project
+            self.estimate.tolist(), [float(x) for x in lo], [float(x) for x in hi], project
         )

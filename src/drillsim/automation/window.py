@@ -17,6 +17,7 @@ cut down by
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -100,6 +101,7 @@ class OperatingWindow:
         self.rpm_lo, self.rpm_hi = 0.0, math.inf
         self._floor_wob = np.array([])
         self._floor_rpm = np.array([])
+        self._floor_lists = ([], [])
         self.learned: list[tuple[float, float]] = []
         self.margin = 10.0  # [rev/min] above a learned stick-slip point
 
@@ -113,6 +115,7 @@ class OperatingWindow:
         """The model's RPM floor on a WOB grid (see :func:`predicted_rpm_floor`)."""
         self._floor_wob = np.asarray(wob, dtype=float)
         self._floor_rpm = np.asarray(floor, dtype=float)
+        self._floor_lists = (self._floor_wob.tolist(), self._floor_rpm.tolist())
 
     def learn(self, wob: float, rpm: float) -> None:
         """Stick-slip was found at (``wob`` [N], ``rpm`` [rev/min]): exclude its quadrant."""
@@ -123,20 +126,22 @@ class OperatingWindow:
         self.learned.clear()
         self._floor_wob = np.array([])
         self._floor_rpm = np.array([])
+        self._floor_lists = ([], [])
 
     # -- the window --------------------------------------------------------------------------
     def rpm_floor(self, wob: float) -> float:
         """The lowest RPM allowed at ``wob`` [rev/min] by the stick-slip window."""
         floor = self.rpm_lo
         if self._floor_wob.size:
-            w = self._floor_wob
-            k = int(np.searchsorted(w, wob))
+            # the grid as floats: a bisection on a list is the array's searchsorted (left)
+            w, rpm = self._floor_lists
+            k = bisect.bisect_left(w, wob)
             if k <= 0:
-                f = self._floor_rpm[0]
-            elif k >= w.size:
-                f = self._floor_rpm[-1]
+                f = rpm[0]
+            elif k >= len(w):
+                f = rpm[-1]
             else:
-                f0, f1 = self._floor_rpm[k - 1], self._floor_rpm[k]
+                f0, f1 = rpm[k - 1], rpm[k]
                 if math.isinf(f0) or math.isinf(f1):
                     f = max(f0, f1)
                 else:

@@ -33,15 +33,23 @@ class Sensor:
         self.rng = rng
         self._buf: deque = deque()
 
-    def read(self, t: float, truth: float) -> float:
-        """Feed the truth at time ``t`` [s] and return the reading at ``t``."""
+    def read(self, t: float, truth: float, z: float | None = None) -> float:
+        """Feed the truth at time ``t`` [s] and return the reading at ``t``.
+
+        ``z`` is the standard normal draw of the noise, when the caller has drawn it from
+        :attr:`rng` already (a step draws all its channels' at once: the same numbers, in
+        the same order, as one draw per reading); None to draw it here. Unused without noise.
+        """
         if self.delay > 0.0:
-            self._buf.append((t, truth))
-            while len(self._buf) > 1 and self._buf[1][0] <= t - self.delay:
-                self._buf.popleft()
-            value = self._buf[0][1]
+            buf = self._buf
+            buf.append((t, truth))
+            while len(buf) > 1 and buf[1][0] <= t - self.delay:
+                buf.popleft()
+            value = buf[0][1]
         else:
             value = truth
         if self.noise > 0.0:
-            value = value + self.noise * float(self.rng.standard_normal())
+            if z is None:
+                z = float(self.rng.standard_normal())
+            value = value + self.noise * z
         return value + self.bias
