@@ -302,6 +302,14 @@ def natural_frequencies(inertia, stiffness) -> np.ndarray:
     return np.sqrt(np.maximum(w2, 0.0)) / (2.0 * math.pi)
 
 
+#: The elastic bound of the step by chain (its inertias' and stiffnesses' bytes): the
+#: simulator's severity cache and the stick-slip window simulate one chain tens to hundreds of
+#: times, and its eigenproblem is 7 % of a 30 s point on the 13-node string. Bounded: cleared
+#: when full.
+_ELASTIC_DT: dict = {}
+_ELASTIC_DT_SIZE = 64
+
+
 def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
     """The step ``dt=None`` chooses [s] (module docstring).
 
@@ -310,13 +318,19 @@ def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
     velocity-weakening bit does: ``dt <= J_bit / (2 |dT/dw|)``.
     """
     J, k, _c = _check_chain(inertia, stiffness, damping)
-    f = natural_frequencies(J, k)
-    w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
-    w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
-    # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at
-    # least 300 steps per period of the lowest, so that the bit's stick and slip events --
-    # located to within a step -- are timed to a fraction of a percent of the cycle
-    dt = min(0.1 / w_max, 0.02 / w_min)
+    key = (J.size, J.tobytes(), k.tobytes())
+    dt = _ELASTIC_DT.get(key)
+    if dt is None:
+        f = natural_frequencies(J, k)
+        w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
+        w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
+        # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at
+        # least 300 steps per period of the lowest, so that the bit's stick and slip events --
+        # located to within a step -- are timed to a fraction of a percent of the cycle
+        dt = min(0.1 / w_max, 0.02 / w_min)
+        if len(_ELASTIC_DT) >= _ELASTIC_DT_SIZE:
+            _ELASTIC_DT.clear()
+        _ELASTIC_DT[key] = dt
     if bit is not None and hasattr(bit, "decay_rpm"):
         slope = (bit.static_torque - bit.kinetic_torque) / (bit.decay_rpm * RPM)
         if slope > 0:

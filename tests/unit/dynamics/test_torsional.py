@@ -206,3 +206,20 @@ def test_bad_input(kwargs, message):
 def test_free_end_needs_a_spring():
     with pytest.raises(ValueError, match="FreeEnd"):
         simulate_torsional([1.0], [np.inf], 0.0, FreeEnd(), NO_BIT, 1.0)
+
+
+def test_the_step_follows_the_chain_it_is_asked_for():
+    # one node on one spring: w = sqrt(k / J); the step is the tighter of 0.1 / w (the
+    # highest mode) and 0.02 / w (300 steps a period of the lowest), 2e-4 s at w = 100 rad/s.
+    # Asked again, for another chain, and for the first array changed in place, each
+    # answer is its own chain's (the bound is kept per chain, never handed to another).
+    # rel=1e-12: the round-off of the eigensolver and the square root
+    from drillsim.dynamics import stable_time_step
+
+    j, k = np.array([1.0]), np.array([1e4])
+    assert stable_time_step(j, k) == pytest.approx(0.02 / 100.0, rel=1e-12)
+    assert stable_time_step(j, np.array([4e4])) == pytest.approx(0.02 / 200.0, rel=1e-12)
+    k[0] = 1e6
+    assert stable_time_step(j, k) == pytest.approx(0.02 / 1000.0, rel=1e-12)
+    k[0] = 1e4
+    assert stable_time_step(j, k) == pytest.approx(0.02 / 100.0, rel=1e-12)
