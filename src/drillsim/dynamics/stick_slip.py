@@ -27,7 +27,6 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from drillsim._validate import as_array, as_scalar
 from drillsim.dynamics.laws import RPM, ConstantSpeed, StribeckFriction
@@ -77,6 +76,40 @@ POINT_SAMPLE_DT = 0.05
 #: smooth drilling, whatever the amplitude of its (small) oscillation says.
 STALLED_SHARE = 0.5
 
+#: Severities already simulated in this process, by everything the simulation reads: the
+#: chain's arrays, the two laws' kernel constants, the speed, the duration, the sampling and
+#: the settled share. A point is a pure function of these, so it is simulated once per process
+#: however many runs ask for it -- every run of a well in one process (a sweep's worker, a Gym
+#: environment's episodes, a test session) meets the same strings at the same depths.
+#: Bounded: cleared when full (8,192 points of about 1 kB each).
+_SEVERITIES: dict = {}
+_SEVERITIES_SIZE = 8192
+
+
+def _point_key(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque):
+    """Everything :func:`point_severity`'s simulation reads, as a dictionary key."""
+
+    def raw(x):
+        return None if x is None else np.asarray(x, dtype=float).tobytes()
+
+    contact = model.contact_torque if contact_torque is None else contact_torque
+    return (
+        raw(model.inertia),
+        raw(model.stiffness),
+        raw(model.damping),
+        raw(model.structural_damping),
+        raw(contact),
+        type(surface).__name__,
+        raw(surface.kernel_params()),
+        type(bit_law).__name__,
+        raw(bit_law.kernel_params()),
+        getattr(bit_law, "decay_rpm", None),  # the step's bound reads it (stable_time_step)
+        float(rpm),
+        float(duration),
+        None if sample_dt is None else float(sample_dt),
+        float(settle),
+    )
+
 
 def point_severity(
     model,
@@ -96,7 +129,8 @@ def point_severity(
     least 1 when the bit is stalled (its settled mean speed under half the surface speed: a
     stuck bit's speed does not oscillate, yet it does not drill smoothly either). The one
     definition of "the severity at a point" of the simulator, the optimiser's window and the
-    SSS map.
+    SSS map. A point is simulated once per process: asked again with the same chain, laws,
+    speed and settings, the severity simulated then is returned.
 
     Parameters
     ----------
@@ -115,12 +149,24 @@ def point_severity(
     contact_torque : float or array_like, optional
         Along-string contact torque per node [N.m]; the model's own if None.
     """
+    try:
+        key = _point_key(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque)
+    except (AttributeError, TypeError, ValueError):
+        key = None  # not a chain and laws the key can read: simulate, and let it say why
+    if key is not None:
+        sev = _SEVERITIES.get(key)
+        if sev is not None:
+            return sev
     extra = {} if contact_torque is None else {"contact_torque": contact_torque}
     res = model.simulate(surface, bit_law, duration, sample_dt=sample_dt, **extra)
     sev = stick_slip_severity(res.bit_rpm, rpm, settle)
     settled = res.bit_rpm[int(settle * res.bit_rpm.size) :]
     if float(np.mean(settled)) < STALLED_SHARE * rpm:
         sev = max(sev, 1.0)
+    if key is not None:
+        if len(_SEVERITIES) >= _SEVERITIES_SIZE:
+            _SEVERITIES.clear()
+        _SEVERITIES[key] = sev
     return sev
 
 
@@ -151,6 +197,8 @@ def stick_slip_spectral_energy(
         raise ValueError(f"band must be (low, high) with 0 <= low < high, got {band!r}")
     part = b[int(settle * b.size) :]
     part = part - part.mean()
+    from scipy import signal  # here: the module takes 0.35 s to import, one function uses it
+
     f, pxx = signal.welch(part, fs=1.0 / dt, nperseg=min(part.size, 1024))
     m = (f >= lo) & (f <= hi)
     if m.sum() < 2:

@@ -67,16 +67,69 @@ def test_sss_map_window_and_nearest_safe_point():
     assert m.threshold == 0.5
 
 
+def simulated_severity(model, law, rpm):
+    """A point's severity by its definition (point_severity's docstring), simulated here: 30 s
+    sampled every 0.05 s, the settled second half, at least 1 for a stalled bit."""
+    res = model.simulate(ConstantSpeed(rpm), law, 30.0, sample_dt=0.05)
+    sev = stick_slip_severity(res.bit_rpm, rpm, 0.5)
+    settled = res.bit_rpm[res.bit_rpm.size // 2 :]
+    return max(sev, 1.0) if settled.mean() < 0.5 * rpm else sev
+
+
 def test_the_threaded_grid_is_the_serial_points_exactly():
     # threads change where each point runs, never its arithmetic: bit-for-bit equal
     w, model = well_model()
     laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in (60e3, 220e3)]
     rpm = np.array([50.0, 90.0, 160.0])
     grid = severity_grid(model, laws, rpm, workers=2)
-    serial = [[point_severity(model, ConstantSpeed(r), law, r) for r in rpm] for law in laws]
+    serial = [[simulated_severity(model, law, r) for r in rpm] for law in laws]
     assert grid.shape == (2, 3)
     assert np.array_equal(grid, np.array(serial))
     assert grid.max() > grid.min()  # a grid that spans smooth and stick-slip points
+
+
+def test_a_point_asked_again_is_the_point_simulated_before():
+    # once per process: the same chain, laws and speed give the severity simulated the first
+    # time, without simulating again; a chain or a law that differs in any value is its own
+    w, model = well_model()
+    law = BitRockFriction(140e3, w.bit_diameter, 1.0, 0.6, 30.0)
+    calls = []
+
+    class Counting(type(model)):
+        def simulate(self, *args, **kwargs):
+            calls.append(1)
+            return super().simulate(*args, **kwargs)
+
+    def chain(stiffness):
+        return Counting(
+            model.inertia, stiffness, model.damping, model.structural_damping, model.depth
+        )
+
+    stiff = model.stiffness * 1.000123  # a chain no other test asks for
+    first = point_severity(chain(stiff), ConstantSpeed(70.0), law, 70.0)
+    assert first == simulated_severity(
+        model.__class__(model.inertia, stiff, model.damping, model.structural_damping, model.depth),
+        law,
+        70.0,
+    )
+    n = len(calls)
+    assert point_severity(chain(stiff.copy()), ConstantSpeed(70.0), law, 70.0) == first
+    assert len(calls) == n  # not simulated again
+    soft = stiff * 0.5  # another chain: simulated, its own severity
+    other = point_severity(chain(soft), ConstantSpeed(70.0), law, 70.0)
+    assert len(calls) == n + 1
+    assert other == simulated_severity(
+        model.__class__(model.inertia, soft, model.damping, model.structural_damping, model.depth),
+        law,
+        70.0,
+    )
+    harder = BitRockFriction(140e3, w.bit_diameter, 1.3, 0.6, 30.0)  # another law
+    assert point_severity(chain(stiff), ConstantSpeed(70.0), harder, 70.0) == simulated_severity(
+        model.__class__(model.inertia, stiff, model.damping, model.structural_damping, model.depth),
+        harder,
+        70.0,
+    )
+    assert len(calls) == n + 2
 
 
 def test_soft_torque_mitigates_stick_slip():
