@@ -67,3 +67,10 @@ def serve_process():
             proc.kill()
             proc.wait(30)
         proc.stdout.close()
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """The validation modules (whole runs of a well) before the unit modules, each module's
+    tests in their own order: the processes that share the tests out by module (pytest-xdist's
+    ``--dist loadfile``) then start on the long ones and finish together on the short ones."""
+    items.sort(key=lambda item: 0 if "validation" in item.nodeid.split("::")[0] else 1)

@@ -3,10 +3,22 @@
 import gymnasium
 import numpy as np
 import pytest
+import yaml
 from gymnasium.utils.env_checker import check_env
 
 import drillsim.gym  # registers drillsim/Drilling-v0
 from drillsim.gym import OBSERVATION, DrillingEnv
+from drillsim.scenario import load_scenario, scenario_yaml
+
+
+def _fifty_metre_well():
+    """The ``short`` well cut to 55 m below the shoe (its target 50 m under the kickoff): a
+    whole episode to TD, in a third of the simulated time."""
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "short-55m"
+    data["well"]["targets"][0].update(tvd="1250 m", north="1 m", east="0.5 m")
+    data["well"]["hold_after"] = "5 m"
+    return load_scenario(data)
 
 
 def test_registered_and_passes_the_env_checker():
@@ -18,7 +30,7 @@ def test_registered_and_passes_the_env_checker():
 
 
 def _episode(seed, actions, steps=10_000):
-    env = DrillingEnv("short", control_interval=60.0)
+    env = DrillingEnv(_fifty_metre_well(), control_interval=60.0)
     obs, info = env.reset(seed=seed)
     seen = [obs]
     for k in range(steps):

@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -34,14 +35,22 @@ SUMMARY_KEYS = {
 }
 
 
-def test_short_scenario_to_td_with_store_exports_and_report(tmp_path):
-    store = tmp_path / "runs"
-    summary = tmp_path / "summary.json"
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """``drillsim run short`` once, with its exports: the store and the summary. The tests
+    below read it; one that writes into the store works on a copy."""
+    folder = tmp_path_factory.mktemp("short-run")
+    store = folder / "runs"
+    summary = folder / "summary.json"
     res = runner.invoke(
         app, ["run", "short", "--store", str(store), "--summary-json", str(summary)]
     )
     assert res.exit_code == 0, res.output
-    s = json.loads(summary.read_text())
+    return store, json.loads(summary.read_text())
+
+
+def test_short_scenario_to_td_with_store_exports_and_report(short_run, tmp_path):
+    store, s = short_run
     assert SUMMARY_KEYS <= set(s)
     assert s["td_reached"] and s["limit_violations"] == 0
     assert s["final_md_m"] == pytest.approx(s["planned_td_m"], abs=0.5)
@@ -177,16 +186,15 @@ def test_one_ctrl_c_stops_a_run_cleanly(tmp_path):
     st.close()
 
 
-def test_every_event_is_recorded(tmp_path):
-    from drillsim.runner import run_scenario
-
-    res = run_scenario("short", tmp_path)
-    st = RunStore(tmp_path)
-    kinds = [k for _, k, _ in st.events(res.run_id)]
+def test_every_event_is_recorded(short_run):
+    store, s = short_run
+    st = RunStore(store)
+    kinds = [k for _, k, _ in st.events(s["run_id"])]
+    st.close()
     # the simulator's events (each connection, TD) and the driller's (each survey report)
     assert kinds.count("connection") >= 4 and kinds.count("td") == 1
     assert kinds.count("survey") >= 3
-    assert res.summary["events"] == len(kinds)
+    assert s["events"] == len(kinds)
 
 
 def test_logged_mse_does_not_swing_with_the_stick_slip(tmp_path):
@@ -206,12 +214,12 @@ def test_logged_mse_does_not_swing_with_the_stick_slip(tmp_path):
     assert abs(corr) < 0.3  # measured 0.01; any pairing with the oscillation gives > 0.9
 
 
-def test_exports_in_the_users_units_by_time_and_by_depth(tmp_path):
+def test_exports_in_the_users_units_by_time_and_by_depth(short_run, tmp_path):
     import lasio
 
     store = tmp_path / "runs"
-    res = runner.invoke(app, ["run", "short", "--store", str(store), "--no-exports"])
-    assert res.exit_code == 0, res.output
+    shutil.copytree(short_run[0], store)  # the exports below rewrite the run's own files
+    assert short_run[1]["run_id"] == 1
     out = store / "run-1"
     for fmt in ("csv", "parquet", "las", "las-depth"):
         r = runner.invoke(

@@ -35,11 +35,11 @@ def reference(tmp_path_factory):
     # the seed is recorded and listed, the schema's default where the scenario names none
     assert store.runs()[0]["seed"] == 1
     store.close()
-    return res.summary, log, events
+    return res.summary, log, events, folder
 
 
 def test_resume_in_process_is_the_uninterrupted_run(reference, tmp_path):
-    summary, log, events = reference
+    summary, log, events, _ = reference
     r = make_runner("short", tmp_path, driller="roadmap")
     r.checkpoints = False  # only the checkpoint written below, at a known time
     r.start()
@@ -67,10 +67,13 @@ def test_resume_in_process_is_the_uninterrupted_run(reference, tmp_path):
     assert store.integrity_ok()
 
 
-def test_resume_refuses_a_finished_run(reference, tmp_path):
-    run_scenario("short", tmp_path, driller="roadmap")
+def test_resume_refuses_a_finished_run(reference):
+    folder = reference[3]  # the reference run, finished
     with pytest.raises(ValueError, match="finished"):
-        resume_run(tmp_path, 1)
+        resume_run(folder, 1)
+    store = RunStore(folder)
+    assert store.runs()[0]["state"] == "finished"  # and left as it was
+    store.close()
 
 
 def _kill_and_resume(folder, delay: float):
@@ -144,7 +147,7 @@ def _kill_and_resume(folder, delay: float):
 
 
 def test_sigkill_then_resume_gives_the_same_summary(reference, tmp_path):
-    summary, log, _ = reference
+    summary, log, _, _ = reference
     # a random moment of the run: within the first second after its first checkpoint (a
     # checkpoint every CHECKPOINT_EVERY = 1 s of wall time), so that the kill comes before the
     # run's end however fast the machine drills the short well (about 4 s on two cores)
