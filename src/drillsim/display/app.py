@@ -67,13 +67,19 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
 
     @contextlib.asynccontextmanager
     async def lifespan(app):
-        task = asyncio.create_task(_broadcast()) if isinstance(session, LiveSession) else None
+        stopping = asyncio.Event()
+        live = isinstance(session, LiveSession)
+        task = asyncio.create_task(_broadcast(stopping)) if live else None
         try:
             yield
         finally:
-            if isinstance(session, LiveSession):
+            stopping.set()
+            if live:
                 session.on_snapshot = None
             if task is not None:
+                # the loop also ends by itself at its next wake-up (PUSH_IDLE at most): before
+                # Python 3.12 asyncio.wait_for can swallow a cancellation that arrives as the
+                # wait it guards completes, and the shutdown then waited forever
                 task.cancel()
                 with contextlib.suppress(asyncio.CancelledError):
                     await task
@@ -84,12 +90,12 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
     app.mount("/static", StaticFiles(directory=static), name="static")
 
     # -- the push to every viewer (live) ---------------------------------------------------------
-    async def _broadcast():
+    async def _broadcast(stopping: asyncio.Event):
         n_events = n_surveys = 0
         fresh = asyncio.Event()
         loop = asyncio.get_running_loop()
         session.on_snapshot = lambda: loop.call_soon_threadsafe(fresh.set)
-        while True:
+        while not stopping.is_set():
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(fresh.wait(), timeout=PUSH_IDLE)
             fresh.clear()

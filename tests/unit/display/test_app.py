@@ -233,3 +233,32 @@ def test_replay_is_read_only_and_each_viewer_plays_its_own(tmp_path, until):
             while (m := json.loads(ws.receive_text()))["type"] != "error":
                 pass
             assert "seek needs t" in m["reason"]
+
+
+def test_the_app_shuts_down_while_snapshots_keep_coming(tmp_path, until):
+    # the push loop ends however its cancellation meets its wait: before Python 3.12
+    # asyncio.wait_for swallows a cancel that arrives as a snapshot wakes it, and the
+    # shutdown then waited forever. A run at 400x pushes a snapshot every few milliseconds;
+    # each of 25 start-stop cycles must end, with a bound so that a hang fails the test (in
+    # a daemon thread: a hung shutdown cannot hold the test process either)
+    import threading
+
+    s = LiveSession(make_runner("short", tmp_path), speed=400.0)
+    s.start()
+    s.wait_started()
+    done = []
+    try:
+
+        def cycles():
+            for _ in range(25):
+                with TestClient(create_app(s, TOKEN)) as client:
+                    assert client.get("/api/meta").status_code == 200
+                done.append(1)
+
+        worker = threading.Thread(target=cycles, daemon=True)
+        worker.start()
+        worker.join(120.0)  # about 25 x 0.1 s when the shutdown works
+        assert not worker.is_alive(), f"the shutdown hung after {len(done)} cycles"
+        assert len(done) == 25
+    finally:
+        s.close()
