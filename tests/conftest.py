@@ -69,8 +69,28 @@ def serve_process():
         proc.stdout.close()
 
 
+#: Unit modules that drill whole wells or start other processes (servers, a Dask cluster):
+#: shared out first with the validation modules.
+_LONG_UNIT_MODULES = (
+    "tests/unit/test_opcua.py",
+    "tests/unit/store/test_store_faults.py",
+    "tests/unit/test_sweep.py",
+    "tests/unit/test_gym.py",
+    "tests/unit/display/test_session.py",
+    "tests/unit/io/test_wits.py",
+)
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """The validation modules (whole runs of a well) before the unit modules, each module's
-    tests in their own order: the processes that share the tests out by module (pytest-xdist's
-    ``--dist loadfile``) then start on the long ones and finish together on the short ones."""
-    items.sort(key=lambda item: 0 if "validation" in item.nodeid.split("::")[0] else 1)
+    """The validation modules (whole runs of a well) and the long unit modules before the
+    other unit modules, each module's tests in their own order: the processes that share the
+    tests out by module (pytest-xdist's ``--dist loadfile``) then start on the long ones and
+    finish together on the short ones."""
+
+    def rank(item):
+        path = item.nodeid.split("::")[0]
+        if path.startswith("tests/validation/"):
+            return 0
+        return 1 if path in _LONG_UNIT_MODULES else 2
+
+    items.sort(key=rank)
