@@ -33,23 +33,15 @@ class Sensor:
         self.rng = rng
         self._buf: deque = deque()
 
-    def read(self, t: float, truth: float, z: float | None = None) -> float:
-        """Feed the truth at time ``t`` [s] and return the reading at ``t``.
-
-        ``z`` is the standard normal draw of the noise, when the caller has drawn it from
-        :attr:`rng` already (a step draws all its channels' at once: the same numbers, in
-        the same order, as one draw per reading); None to draw it here. Unused without noise.
-        """
+    def read(self, t: float, truth: float) -> float:
+        """Feed the truth at time ``t`` [s] and return the reading at ``t``."""
         if self.delay > 0.0:
-            buf = self._buf
-            buf.append((t, truth))
-            while len(buf) > 1 and buf[1][0] <= t - self.delay:
-                buf.popleft()
-            value = buf[0][1]
+            self._buf.append((t, truth))
+            while len(self._buf) > 1 and self._buf[1][0] <= t - self.delay:
+                self._buf.popleft()
+            value = self._buf[0][1]
         else:
             value = truth
         if self.noise > 0.0:
-            if z is None:
-                z = float(self.rng.standard_normal())
-            value = value + self.noise * z
+            value = value + self.noise * float(self.rng.standard_normal())
         return value + self.bias

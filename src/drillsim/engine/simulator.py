@@ -766,56 +766,32 @@ class Simulator:
         )
         s = self.sensors
         t = self.t
+        hookload = s["hookload"].read(t, hook_ind)
         wob_surface = max(st.rotating_weight - hook_true, 0.0)
         spp_true = st.circulation.standpipe_pressure if flow > 0 else 0.0
         mwd_depth = max(self.hole_depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
         inc_s, azi_s = self.hole.inc_azi_at(mwd_depth)
         pumps_on = flow > _PUMPS_ON
         surface_torque = st.surface_torque
-        # the channels read this step, in the order their noise is drawn; the draws of the
-        # noisy ones all at once (the same numbers as one draw per reading, in that order)
-        turning, flowing = rpm > 0, flow > 0
-        reads = [("hookload", hook_ind)]
-        if turning:
-            reads += (("torque", surface_torque), ("rpm", rpm))
-        if pumps_on:
-            reads.append(("spp", spp_true))
-        if flowing:
-            reads += (("flow_in", flow), ("flow_out", flow))
-        reads.append(("block", self._block_position()))
-        if pumps_on:
-            reads += (
-                ("mwd_inc", inc_s),
-                ("mwd_azi", azi_s),
-                ("mwd_tf", self.toolface),
-                ("mwd_rpm", st.bit_rpm),
-            )
-        noisy = sum(s[name].noise > 0.0 for name, _ in reads)
-        draws = iter(self.rng.standard_normal(noisy).tolist() if noisy else ())
-        got = {
-            name: s[name].read(t, value, next(draws) if s[name].noise > 0.0 else None)
-            for name, value in reads
-        }
-        nan = math.nan
         meas = Measurements(
             time=t,
             rig_state=self._state_code(on_bottom, st.sliding),
-            hookload=got["hookload"],
-            surface_torque=max(got["torque"], 0.0) if turning else 0.0,
-            surface_rpm=max(got["rpm"], 0.0) if turning else 0.0,
-            spp=got["spp"] if pumps_on else 0.0,
-            flow_in=max(got["flow_in"], 0.0) if flowing else 0.0,
-            flow_out=max(got["flow_out"], 0.0) if flowing else 0.0,
-            block_position=got["block"],
+            hookload=hookload,
+            surface_torque=max(s["torque"].read(t, surface_torque), 0.0) if rpm > 0 else 0.0,
+            surface_rpm=max(s["rpm"].read(t, rpm), 0.0) if rpm > 0 else 0.0,
+            spp=s["spp"].read(t, spp_true) if pumps_on else 0.0,
+            flow_in=max(s["flow_in"].read(t, flow), 0.0) if flow > 0 else 0.0,
+            flow_out=max(s["flow_out"].read(t, flow), 0.0) if flow > 0 else 0.0,
+            block_position=s["block"].read(t, self._block_position()),
             bit_depth=self.bit_depth,
             hole_depth=self.hole_depth,
             rop=self.rop,
             wob=wob_surface,
             mwd_depth=mwd_depth,
-            mwd_inc=got["mwd_inc"] if pumps_on else nan,
-            mwd_azi=got["mwd_azi"] % 360.0 if pumps_on else nan,
-            mwd_toolface=got["mwd_tf"] % 360.0 if pumps_on else nan,
-            mwd_bit_rpm=max(got["mwd_rpm"], 0.0) if pumps_on else nan,
+            mwd_inc=s["mwd_inc"].read(t, inc_s) if pumps_on else math.nan,
+            mwd_azi=s["mwd_azi"].read(t, azi_s) % 360.0 if pumps_on else math.nan,
+            mwd_toolface=s["mwd_tf"].read(t, self.toolface) % 360.0 if pumps_on else math.nan,
+            mwd_bit_rpm=max(s["mwd_rpm"].read(t, st.bit_rpm), 0.0) if pumps_on else math.nan,
             surveys=self.crew.due_surveys(t),
             clipped=tuple(st.clipped),
         )

@@ -82,16 +82,6 @@ def test_sensor_delay_and_noise():
     assert vals.std() == pytest.approx(2.0, rel=0.05)  # 4000 samples: 2 % sampling error
 
 
-def test_a_draw_given_is_the_draw_the_sensor_would_make():
-    # a step draws its channels' noise at once and hands each reading its number: the
-    # readings are those of one draw per reading from the same generator
-    own = Sensor(2.0, 0.5, 3.0, np.random.default_rng(7))
-    handed = Sensor(2.0, 0.5, 3.0, np.random.default_rng(99))
-    draws = np.random.default_rng(7).standard_normal(50)
-    for t in range(50):
-        assert handed.read(float(t), 10.0 + t, float(draws[t])) == own.read(float(t), 10.0 + t)
-
-
 def test_same_seed_same_run():
     a, b = Simulator("short"), Simulator("short")
     last = []
