@@ -12,6 +12,7 @@ It sees only :class:`~drillsim.interface.Measurements`.
 
 from __future__ import annotations
 
+import bisect
 import json
 import math
 
@@ -115,6 +116,7 @@ class DirectionalDriller:
         self._slide_len = 0.0
         self.active_plan = self.plan
         self._active_md = self._plan_md
+        self._active_md_list = self._active_md.tolist()  # for bisect: the same index, on floats
         self._active_pos = self._plan_pos
         self._target_cache = None  # (path, course index, (inc, azi)) of _attitude_target
         self.events: list = []
@@ -210,6 +212,7 @@ class DirectionalDriller:
                 )
                 fine = plan.survey.resample(1.0)
                 self._active_md, self._active_pos = fine.md, fine.positions
+                self._active_md_list = fine.md.tolist()
                 self.active_plan = plan
                 entry["replanned"] = True
             except UnreachableTargetError as exc:
@@ -228,8 +231,9 @@ class DirectionalDriller:
 
     def _attitude_target(self, m: Measurements, lookahead: float):
         """The active plan's direction at ``lookahead`` m ahead of the bit (inc, azi) [deg]."""
-        md = min(m.hole_depth + lookahead, float(self._active_md[-1]))
-        k = min(int(np.searchsorted(self._active_md, md)), self._active_md.size - 1)
+        mds = self._active_md_list
+        md = min(m.hole_depth + lookahead, mds[-1])
+        k = min(bisect.bisect_left(mds, md), len(mds) - 1)
         # the direction of one course of the path: it changes only when the look-ahead point
         # enters the next course (a metre) or the path is re-planned, not every step
         cached = self._target_cache
@@ -264,8 +268,9 @@ class DirectionalDriller:
         t_last = unit_tangent(sv.inc[-1], sv.azi[-1])
         ahead = max(m.hole_depth - sv.md[-1], 0.0)
         p_bit = np.array([sv.north[-1], sv.east[-1], sv.tvd[-1]]) + ahead * 0.5 * (t_last + t_now)
-        md_aim = min(m.hole_depth + self.lookahead, float(self._active_md[-1]))
-        k = min(int(np.searchsorted(self._active_md, md_aim)), self._active_md.size - 1)
+        mds = self._active_md_list
+        md_aim = min(m.hole_depth + self.lookahead, mds[-1])
+        k = min(bisect.bisect_left(mds, md_aim), len(mds) - 1)
         p_aim = self._active_pos[k]  # the active (re-planned) path sampled every metre
         want = p_aim - p_bit
         norm = np.linalg.norm(want)
