@@ -89,7 +89,12 @@ def test_an_independent_listener_reads_the_stream_equal_to_the_log(tmp_path):
 
     logger.remove()  # witskit logs every item it decodes at DEBUG
 
-    runner = make_runner("short", tmp_path)
+    # at 1,000x real time (1,000 records a second; the stream's 4,096-record queue holds four
+    # seconds of them): a listener on a loaded machine keeps up, and the stream drops records
+    # only for one that does not. Unpaced, the run once produced records faster than the
+    # listener's thread was scheduled beside a busy test session, and the stream rightly
+    # dropped some
+    runner = make_runner("short", tmp_path, realtime=1000.0)
     stream = WitsStream("127.0.0.1", 0)
     stream.attach(runner)
     frames, stop = [], threading.Event()
