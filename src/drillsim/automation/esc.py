@@ -162,8 +162,8 @@ class ExtremumSeeker:
         # one control period on floats, input by input: a handful of inputs, where array
         # arithmetic would spend its time building arrays of two values; every operation is
         # the IEEE operation the array form applies elementwise, in the same order
-        lo = [float(x) for x in lo]
-        hi = [float(x) for x in hi]
+        lo = self._bounds("lo", lo)
+        hi = self._bounds("hi", hi)
         if self._eta is None:
             self._eta = j
         if self._jref is None:
@@ -200,6 +200,16 @@ class ExtremumSeeker:
             ]
         )
 
+    def _bounds(self, name: str, values) -> list:
+        """A bound of the box as one float per input (a single value holds for all)."""
+        try:
+            out = [float(x) for x in values]
+        except TypeError:  # one number for every input
+            return [float(values)] * len(self._inputs)
+        if len(out) != len(self._inputs):
+            raise ValueError(f"{name} needs {len(self._inputs)} values, got {len(out)}")
+        return out
+
     def _project(self, u, lo, hi, project):
         """``u`` into ``[lo + a, hi - a]`` (each bound no further in than the box's middle),
         then through ``project``; lo, hi are sequences of floats."""
@@ -216,5 +226,5 @@ class ExtremumSeeker:
     def constrain(self, lo, hi, project=None) -> None:
         """Project the estimate into a new window without stepping (the window moved)."""
         self.estimate = self._project(
-            self.estimate.tolist(), [float(x) for x in lo], [float(x) for x in hi], project
+            self.estimate.tolist(), self._bounds("lo", lo), self._bounds("hi", hi), project
         )

@@ -116,3 +116,17 @@ def test_a_non_finite_objective_is_refused():
     esc.reset([100e3, 120.0])
     with pytest.raises(ValueError, match="objective must be finite"):
         esc.step(float("nan"), 1.0, LO, HI)
+
+
+def test_a_box_is_one_bound_per_input_or_one_for_all():
+    # a single number bounds every input alike; a list of the wrong length is named
+    one = ExtremumSeeker([0.2], [40.0], gain=2e-3)
+    one.reset([1.0])
+    both = ExtremumSeeker([0.2], [40.0], gain=2e-3)
+    both.reset([1.0])
+    for _ in range(50):
+        assert np.array_equal(one.step(1.0, 1.0, 0.0, 5.0), both.step(1.0, 1.0, [0.0], [5.0]))
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    with pytest.raises(ValueError, match="lo needs 2 values, got 3"):
+        esc.step(1.0, 1.0, [0.0, 0.0, 0.0], HI)
