@@ -115,8 +115,8 @@ class DirectionalDriller:
         self._stand_start = None
         self._slide_len = 0.0
         self.active_plan = self.plan
-        self._active_md = self._plan_md
-        self._active_md_list = self._active_md.tolist()  # for bisect: the same index, on floats
+        # the active path's depths as floats, for bisect (the index numpy's searchsorted gave)
+        self._active_md = self._plan_md.tolist()
         self._active_pos = self._plan_pos
         self._target_cache = None  # (path, course index, (inc, azi)) of _attitude_target
         self.events: list = []
@@ -211,8 +211,7 @@ class DirectionalDriller:
                     step=10.0,
                 )
                 fine = plan.survey.resample(1.0)
-                self._active_md, self._active_pos = fine.md, fine.positions
-                self._active_md_list = fine.md.tolist()
+                self._active_md, self._active_pos = fine.md.tolist(), fine.positions
                 self.active_plan = plan
                 entry["replanned"] = True
             except UnreachableTargetError as exc:
@@ -231,7 +230,7 @@ class DirectionalDriller:
 
     def _attitude_target(self, m: Measurements, lookahead: float):
         """The active plan's direction at ``lookahead`` m ahead of the bit (inc, azi) [deg]."""
-        mds = self._active_md_list
+        mds = self._active_md
         md = min(m.hole_depth + lookahead, mds[-1])
         k = min(bisect.bisect_left(mds, md), len(mds) - 1)
         # the direction of one course of the path: it changes only when the look-ahead point
@@ -268,7 +267,7 @@ class DirectionalDriller:
         t_last = unit_tangent(sv.inc[-1], sv.azi[-1])
         ahead = max(m.hole_depth - sv.md[-1], 0.0)
         p_bit = np.array([sv.north[-1], sv.east[-1], sv.tvd[-1]]) + ahead * 0.5 * (t_last + t_now)
-        mds = self._active_md_list
+        mds = self._active_md
         md_aim = min(m.hole_depth + self.lookahead, mds[-1])
         k = min(bisect.bisect_left(mds, md_aim), len(mds) - 1)
         p_aim = self._active_pos[k]  # the active (re-planned) path sampled every metre

@@ -99,9 +99,9 @@ class OperatingWindow:
     def __init__(self):
         self.wob_lo, self.wob_hi = 0.0, math.inf
         self.rpm_lo, self.rpm_hi = 0.0, math.inf
-        self._floor_wob = np.array([])
-        self._floor_rpm = np.array([])
-        self._floor_lists = ([], [])
+        # the predicted floor's grid as floats, for bisect (the index numpy's searchsorted gave)
+        self._floor_wob: list[float] = []  # [N]
+        self._floor_rpm: list[float] = []  # [rev/min]
         self.learned: list[tuple[float, float]] = []
         self.margin = 10.0  # [rev/min] above a learned stick-slip point
 
@@ -113,9 +113,8 @@ class OperatingWindow:
 
     def set_predicted_floor(self, wob, floor) -> None:
         """The model's RPM floor on a WOB grid (see :func:`predicted_rpm_floor`)."""
-        self._floor_wob = np.asarray(wob, dtype=float)
-        self._floor_rpm = np.asarray(floor, dtype=float)
-        self._floor_lists = (self._floor_wob.tolist(), self._floor_rpm.tolist())
+        self._floor_wob = np.asarray(wob, dtype=float).tolist()
+        self._floor_rpm = np.asarray(floor, dtype=float).tolist()
 
     def learn(self, wob: float, rpm: float) -> None:
         """Stick-slip was found at (``wob`` [N], ``rpm`` [rev/min]): exclude its quadrant."""
@@ -124,17 +123,15 @@ class OperatingWindow:
     def forget(self) -> None:
         """A new formation: the learned points and the prediction no longer hold."""
         self.learned.clear()
-        self._floor_wob = np.array([])
-        self._floor_rpm = np.array([])
-        self._floor_lists = ([], [])
+        self._floor_wob = []
+        self._floor_rpm = []
 
     # -- the window --------------------------------------------------------------------------
     def rpm_floor(self, wob: float) -> float:
         """The lowest RPM allowed at ``wob`` [rev/min] by the stick-slip window."""
         floor = self.rpm_lo
-        if self._floor_wob.size:
-            # the grid as floats: a bisection on a list is the array's searchsorted (left)
-            w, rpm = self._floor_lists
+        if self._floor_wob:
+            w, rpm = self._floor_wob, self._floor_rpm
             k = bisect.bisect_left(w, wob)
             if k <= 0:
                 f = rpm[0]
