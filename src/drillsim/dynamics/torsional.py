@@ -34,6 +34,7 @@ The seed's 2-DOF model (Cesar & Andrade 2013) is the case ``n = 2`` with a rigid
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -302,12 +303,19 @@ def natural_frequencies(inertia, stiffness) -> np.ndarray:
     return np.sqrt(np.maximum(w2, 0.0)) / (2.0 * math.pi)
 
 
-#: The elastic bound of the step by chain (its inertias' and stiffnesses' bytes): the
-#: simulator's severity cache and the stick-slip window simulate one chain tens to hundreds of
-#: times, and its eigenproblem is 7 % of a 30 s point on the 13-node string. Bounded: cleared
-#: when full.
-_ELASTIC_DT: dict = {}
-_ELASTIC_DT_SIZE = 64
+@functools.lru_cache(maxsize=64)
+def _elastic_step(inertia: bytes, stiffness: bytes) -> float:
+    """The elastic chain's bound of the step [s], by the bytes of its inertias and
+    stiffnesses: the simulator's severity cache and the stick-slip window simulate one chain
+    tens to hundreds of times, and its eigenproblem is 7 % of a 30 s point on the 13-node
+    string."""
+    f = natural_frequencies(np.frombuffer(inertia), np.frombuffer(stiffness))
+    w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
+    w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
+    # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at
+    # least 300 steps per period of the lowest, so that the bit's stick and slip events --
+    # located to within a step -- are timed to a fraction of a percent of the cycle
+    return min(0.1 / w_max, 0.02 / w_min)
 
 
 def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
@@ -318,19 +326,7 @@ def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
     velocity-weakening bit does: ``dt <= J_bit / (2 |dT/dw|)``.
     """
     J, k, _c = _check_chain(inertia, stiffness, damping)
-    key = (J.size, J.tobytes(), k.tobytes())
-    dt = _ELASTIC_DT.get(key)
-    if dt is None:
-        f = natural_frequencies(J, k)
-        w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
-        w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
-        # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at
-        # least 300 steps per period of the lowest, so that the bit's stick and slip events --
-        # located to within a step -- are timed to a fraction of a percent of the cycle
-        dt = min(0.1 / w_max, 0.02 / w_min)
-        if len(_ELASTIC_DT) >= _ELASTIC_DT_SIZE:
-            _ELASTIC_DT.clear()
-        _ELASTIC_DT[key] = dt
+    dt = _elastic_step(J.tobytes(), k.tobytes())
     if bit is not None and hasattr(bit, "decay_rpm"):
         slope = (bit.static_torque - bit.kinetic_torque) / (bit.decay_rpm * RPM)
         if slope > 0:
