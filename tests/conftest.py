@@ -24,6 +24,22 @@ def shared_path(*parts: str) -> Path:
 
 
 @pytest.fixture
+def short_55m() -> dict:
+    """The ``short`` well's scenario data cut to 55 m below the shoe (its target 50 m under
+    the kickoff): a whole run to TD in a third of the short well's simulated time, for tests
+    of what runs a well rather than of the well (a sweep's machinery, an episode)."""
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "short-55m"
+    data["well"]["targets"][0].update(tvd="1250 m", north="1 m", east="0.5 m")
+    data["well"]["hold_after"] = "5 m"
+    return data
+
+
+@pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20261213)
 

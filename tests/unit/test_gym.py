@@ -3,22 +3,11 @@
 import gymnasium
 import numpy as np
 import pytest
-import yaml
 from gymnasium.utils.env_checker import check_env
 
 import drillsim.gym  # registers drillsim/Drilling-v0
 from drillsim.gym import OBSERVATION, DrillingEnv
-from drillsim.scenario import load_scenario, scenario_yaml
-
-
-def _fifty_metre_well():
-    """The ``short`` well cut to 55 m below the shoe (its target 50 m under the kickoff): a
-    whole episode to TD, in a third of the simulated time."""
-    data = yaml.safe_load(scenario_yaml("short"))
-    data["name"] = "short-55m"
-    data["well"]["targets"][0].update(tvd="1250 m", north="1 m", east="0.5 m")
-    data["well"]["hold_after"] = "5 m"
-    return load_scenario(data)
+from drillsim.scenario import load_scenario
 
 
 def test_registered_and_passes_the_env_checker():
@@ -29,8 +18,8 @@ def test_registered_and_passes_the_env_checker():
     assert drillsim.gym.register_envs() is None  # registering twice is harmless
 
 
-def _episode(seed, actions, steps=10_000):
-    env = DrillingEnv(_fifty_metre_well(), control_interval=60.0)
+def _episode(scenario, seed, actions, steps=10_000):
+    env = DrillingEnv(scenario, control_interval=60.0)
     obs, info = env.reset(seed=seed)
     seen = [obs]
     for k in range(steps):
@@ -42,13 +31,16 @@ def _episode(seed, actions, steps=10_000):
     return np.concatenate(seen), info
 
 
-def test_one_seed_gives_the_same_episode_bit_for_bit():
+def test_one_seed_gives_the_same_episode_bit_for_bit(short_55m):
+    well = load_scenario(short_55m)  # a whole episode to TD, on the 55 m well
     actions = np.random.default_rng(0).uniform(-1, 1, size=(50, 2)).astype(np.float32)
-    a, info_a = _episode(7, actions)
-    b, _ = _episode(7, actions)
+    a, info_a = _episode(well, 7, actions)
+    b, _ = _episode(well, 7, actions)
     assert info_a["td_reached"]  # a whole episode: the well drilled to TD
     assert a.tobytes() == b.tobytes()
-    c, _ = _episode(8, actions, steps=20)  # another seed, another episode (the sensors' noise)
+    c, _ = _episode(
+        well, 8, actions, steps=20
+    )  # another seed, another episode (the sensors' noise)
     assert a[: c.size].tobytes() != c.tobytes()
 
 

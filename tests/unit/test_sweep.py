@@ -4,7 +4,6 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillsim.scenario import scenario_yaml
 from drillsim.sweep import (
     SweepError,
     load_spec,
@@ -77,21 +76,12 @@ def test_a_failing_run_is_recorded_not_raised(tmp_path):
     assert row["run_index"] == 3 and row["error"].startswith("ScenarioError")
 
 
-def _fifty_metre_well(folder):
-    """The ``short`` well cut to 55 m below the shoe (its target 50 m under the kickoff): what
-    is tested here is the sweep's machinery, eight runs of it take a third of the time."""
-    data = yaml.safe_load(scenario_yaml("short"))
-    data["name"] = "short-55m"
-    data["well"]["targets"][0].update(tvd="1250 m", north="1 m", east="0.5 m")
-    data["well"]["hold_after"] = "5 m"
-    path = folder / "short-55m.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
-
-
-def test_eight_short_runs_on_a_local_cluster_and_the_report(tmp_path):
+def test_eight_short_runs_on_a_local_cluster_and_the_report(tmp_path, short_55m):
+    # the sweep's machinery is what is tested: eight runs of the 55 m well
+    base = tmp_path / "short-55m.yaml"
+    base.write_text(yaml.safe_dump(short_55m))
     seen = []
-    spec = {**SPEC, "scenario": _fifty_metre_well(tmp_path)}
+    spec = {**SPEC, "scenario": base}
     df = run_sweep(spec, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
     assert len(df) == 8 and (df["error"] == "").all()
     assert df["td_reached"].all()

@@ -100,34 +100,25 @@ def test_a_point_asked_again_is_the_point_simulated_before():
             calls.append(1)
             return super().simulate(*args, **kwargs)
 
-    def chain(stiffness):
-        return Counting(
-            model.inertia, stiffness, model.damping, model.structural_damping, model.depth
-        )
+    def chain(stiffness, kind=Counting):
+        return kind(model.inertia, stiffness, model.damping, model.structural_damping, model.depth)
+
+    def by_definition(stiffness, bit):  # simulated here, not counted
+        return simulated_severity(chain(stiffness, type(model)), bit, 70.0)
 
     stiff = model.stiffness * 1.000123  # a chain no other test asks for
     first = point_severity(chain(stiff), ConstantSpeed(70.0), law, 70.0)
-    assert first == simulated_severity(
-        model.__class__(model.inertia, stiff, model.damping, model.structural_damping, model.depth),
-        law,
-        70.0,
-    )
+    assert first == by_definition(stiff, law)
     n = len(calls)
     assert point_severity(chain(stiff.copy()), ConstantSpeed(70.0), law, 70.0) == first
     assert len(calls) == n  # not simulated again
     soft = stiff * 0.5  # another chain: simulated, its own severity
     other = point_severity(chain(soft), ConstantSpeed(70.0), law, 70.0)
     assert len(calls) == n + 1
-    assert other == simulated_severity(
-        model.__class__(model.inertia, soft, model.damping, model.structural_damping, model.depth),
-        law,
-        70.0,
-    )
+    assert other == by_definition(soft, law)
     harder = BitRockFriction(140e3, w.bit_diameter, 1.3, 0.6, 30.0)  # another law
-    assert point_severity(chain(stiff), ConstantSpeed(70.0), harder, 70.0) == simulated_severity(
-        model.__class__(model.inertia, stiff, model.damping, model.structural_damping, model.depth),
-        harder,
-        70.0,
+    assert point_severity(chain(stiff), ConstantSpeed(70.0), harder, 70.0) == by_definition(
+        stiff, harder
     )
     assert len(calls) == n + 2
 
