@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from drillsim._validate import as_array, as_scalar
@@ -58,8 +60,11 @@ def _ccs(ucs, friction_angle, differential_pressure):
 def ccs_unchecked(ucs: float, friction_angle: float, differential_pressure: float) -> float:
     """:func:`confined_compressive_strength` for a caller that has checked its arguments (the
     simulator's per-step call): floats in [Pa, deg, Pa], ``differential_pressure >= 0``."""
-    a = np.asarray
-    return float(_ccs(a(ucs, float), a(friction_angle, float), a(differential_pressure, float)))
+    # on floats: the same IEEE operations, in the same order, as _ccs applies to arrays (numpy's
+    # radians and sin of a float64 are the C library's, as math's are; tested bit for bit)
+    s = math.sin(math.radians(friction_angle))
+    dp = differential_pressure
+    return ucs + dp + 2.0 * dp * s / (1.0 - s)
 
 
 def akbari_mse(

@@ -41,3 +41,14 @@ def test_the_unchecked_ccs_is_the_same_arithmetic():
 
     for args in [(50e6, 30.0, 5e6), (12e6, 20.0, 1.7e6), (80e6, 42.5, 0.0)]:
         assert ccs_unchecked(*args) == confined_compressive_strength(*args)
+    # the float form against the array form to the last bit, over the whole valid range: the
+    # simulator's golden runs rest on it
+    rng = np.random.default_rng(7)
+    ucs = rng.uniform(0.0, 300e6, 5000)
+    phi = rng.uniform(0.0, 60.0, 5000)
+    dp = rng.uniform(0.0, 80e6, 5000)
+    arrays = confined_compressive_strength(ucs, phi, dp)
+    floats = [
+        ccs_unchecked(float(u), float(p), float(d)) for u, p, d in zip(ucs, phi, dp, strict=True)
+    ]
+    assert np.array_equal(arrays, floats)
