@@ -468,15 +468,34 @@ class CirculatingSystem:
             # the arrays' own sums are np.sum's reduction without its dispatch, and the
             # nozzles' drop is bit_nozzle_pressure_drop's arithmetic on floats (both tested
             # equal): a pump search computes new rates every step
-            hit = (
-                out,
-                float(pipe_loss.sum()),
-                float(tj_in.sum()),
-                float(ann_loss.sum()),
-                float(tj_out.sum()),
-                float(self.surface.pressure_loss(q, rho)),
-                _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
-            )
+            string, tj_in_sum = float(pipe_loss.sum()), float(tj_in.sum())
+            annulus, tj_out_sum = float(ann_loss.sum()), float(tj_out.sum())
+            surface = float(self.surface.pressure_loss(q, rho))
+            bit = _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0
+            # the result's fields that follow from the flow alone, which every solve at this
+            # rate shares (solve adds the four that follow the ROP and the drive's load)
+            fields = {
+                "string": string,
+                "tool_joints_in": tj_in_sum,
+                "annulus": annulus,
+                "tool_joints_out": tj_out_sum,
+                "surface": surface,
+                "bit": bit,
+                "md_top": self.md_top,
+                "md_bottom": self.md_bottom,
+                "tvd_top": self.tvd_edges[:-1],
+                "tvd_bottom": self.tvd_edges[1:],
+                "annular_velocity": out[5],
+                "pipe_velocity": out[4],
+                "annulus_regime_code": out[7],
+                "pipe_regime_code": out[6],
+                "annulus_loss": ann_loss,
+                "pipe_loss": pipe_loss,
+                "mud_density": rho,
+                "tool_joint_out_loss": tj_out,
+                "tool_joint_in_loss": tj_in,
+            }
+            hit = (out, string, tj_in_sum, annulus, tj_out_sum, surface, bit, fields)
             if len(self._friction) >= _FRICTION_RATES:
                 self._friction.clear()
             self._friction[q] = hit
@@ -491,7 +510,7 @@ class CirculatingSystem:
         in the same order, without building the result: the pumps' flow search calls it.
         """
         q = flow_rate
-        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
+        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit, _ = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
 
@@ -530,34 +549,18 @@ class CirculatingSystem:
         a caller that has made them (the simulator's per-step call).
         """
         q = as_scalar("flow_rate", flow_rate, lo=0.0, hi=0.2, unit="m^3/s") if check else flow_rate
-        rho = self.mud_density
-        hit = self._friction_at(q)
-        out, string, tj_in_sum, annulus, tj_out_sum, surface, bit = hit
-        pipe_loss, ann_loss, tj_in, tj_out, v_in, v_ann = out[:6]
+        fields = self._friction_at(q)[7]
         drive, phi, cut = self._load_terms(q, rop, cuttings_density, transport_ratio, check)
-        return CirculationResult(
+        # built from the fields this flow rate shares, without the frozen dataclass's
+        # __init__ (24 object.__setattr__ calls, 3 % of a step): the same values, field by
+        # field, as CirculationResult(**...) would hold (tested)
+        res = object.__new__(CirculationResult)
+        res.__dict__.update(
+            fields,
             flow_rate=q,
-            string=string,
-            tool_joints_in=tj_in_sum,
-            annulus=annulus,
-            tool_joints_out=tj_out_sum,
-            surface=surface,
             drive=float(drive),
-            bit=bit,
             cuttings=float(cut),
-            md_top=self.md_top,
-            md_bottom=self.md_bottom,
-            tvd_top=self.tvd_edges[:-1],
-            tvd_bottom=self.tvd_edges[1:],
-            annular_velocity=v_ann,
-            pipe_velocity=v_in,
-            annulus_regime_code=out[7],
-            pipe_regime_code=out[6],
-            annulus_loss=ann_loss,
-            pipe_loss=pipe_loss,
-            mud_density=rho,
             cuttings_concentration=float(phi),
             cuttings_density=float(cuttings_density),
-            tool_joint_out_loss=tj_out,
-            tool_joint_in_loss=tj_in,
         )
+        return res

@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -14,7 +15,7 @@ from drillsim.hydraulics import (
     cuttings_hydrostatic,
     total_flow_area,
 )
-from drillsim.hydraulics.circulation import circulation_kernel
+from drillsim.hydraulics.circulation import CirculationResult, circulation_kernel
 from drillsim.units import from_si
 from drillsim.units import parse_quantity as q
 from drillsim.wells import default_well
@@ -190,3 +191,25 @@ def test_the_kept_friction_sums_are_the_documented_functions_bit_for_bit():
         assert r.annulus == float(np.sum(r.annulus_loss))
         assert r.tool_joints_in == float(np.sum(r.tool_joint_in_loss))
         assert r.tool_joints_out == float(np.sum(r.tool_joint_out_loss))
+
+
+def test_a_solution_holds_every_field_and_its_own_load():
+    # every field of the result is set, the velocities are the flow over each section's own
+    # area, and two solutions at one flow keep their own cuttings and drive terms
+    w, s = system()
+    flow = w.flow_rate
+    slow, fast = s.solve(flow, rop=5 / 3600), s.solve(flow, rop=40 / 3600)
+    for f in dataclasses.fields(CirculationResult):
+        assert hasattr(slow, f.name), f.name
+    again = dataclasses.replace(slow)  # through __init__: every field given back
+    assert again.standpipe_pressure == slow.standpipe_pressure
+    live = s.length > 0
+    annulus_area = np.pi / 4.0 * (s.hole**2 - s.pipe_od**2)
+    pipe_area = np.pi / 4.0 * s.pipe_id**2
+    # the flow over the area, as the kernel divides it: rounding only
+    assert np.allclose(slow.annular_velocity[live], flow / annulus_area[live], rtol=1e-12)
+    assert np.allclose(slow.pipe_velocity[live], flow / pipe_area[live], rtol=1e-12)
+    assert slow.flow_rate == flow and slow.mud_density == w.mud_density
+    assert fast.cuttings > slow.cuttings > 0.0
+    assert fast.cuttings_concentration > slow.cuttings_concentration
+    assert slow.cuttings == s.solve(flow, rop=5 / 3600).cuttings  # the later solve left it alone
