@@ -11,6 +11,7 @@ last quarter second of wall time -- the file stays consistent, and the run is li
 
 from __future__ import annotations
 
+import array
 import json
 import os
 import sqlite3
@@ -350,7 +351,14 @@ class RunWriter:
 
     def sample(self, t: float, values) -> None:
         """One row of channel values at simulated time ``t`` [s]."""
-        self._rows.append((self.run_id, float(t), np.asarray(values, dtype=np.float32).tobytes()))
+        try:
+            # the C cast to float32 that numpy's applies, without building an array (1 us of a
+            # step); what array cannot take (a None for an absent value) goes through numpy,
+            # which reads it as NaN
+            blob = array.array("f", values).tobytes()
+        except TypeError:
+            blob = np.asarray(values, dtype=np.float32).tobytes()
+        self._rows.append((self.run_id, float(t), blob))
         if time.monotonic() - self._last_commit >= self.commit_every:
             self.commit()
 

@@ -1,3 +1,4 @@
+import math
 import subprocess
 import sys
 
@@ -85,3 +86,32 @@ def test_commits_are_grouped_by_wall_time(tmp_path):
     assert seen() == 101
     reader.close()
     w.finish("finished", {})
+
+
+def test_a_row_is_stored_as_numpy_casts_it_to_float32(tmp_path):
+    # every kind of value a log row carries -- floats at the edge of float32 and past its precision,
+    # numpy floats, ints, bools, an enum, inf, NaN and None for an absent value -- reads back
+    # as numpy's own float32 cast of it, to the bit
+    from drillsim.interface import RigState
+
+    row = (
+        RigState.ROTATING,
+        3.3e38,
+        -1e-50,
+        0.1,
+        np.float64(2.0 / 3.0),
+        7,
+        True,
+        math.inf,
+        math.nan,
+    )
+    channels = [(f"c{i}", "-") for i in range(len(row))]
+    st = RunStore(tmp_path)
+    w = st.new_run("demo", "x", channels)
+    w.sample(0.0, row)
+    w.sample(1.0, (None, *row[1:]))
+    w.finish("finished", {})
+    log = st.log(w.run_id).to_numpy()
+    expected = np.asarray(row, dtype=np.float32)
+    assert log[0].astype(np.float32).tobytes() == expected.tobytes()
+    assert np.isnan(log[1][0]) and log[1][1:].astype(np.float32).tobytes() == expected[1:].tobytes()
