@@ -42,7 +42,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from drillsim._validate import as_scalar
-from drillsim.indicators import depth_of_cut, drilling_strength, mechanical_specific_energy
+from drillsim.indicators import (
+    depth_of_cut,
+    drilling_strength,
+    mechanical_specific_energy,
+    mse_unchecked,
+)
 
 __all__ = ["CLASSES", "Diagnosis", "DysfunctionClassifier"]
 
@@ -158,9 +163,17 @@ class DysfunctionClassifier:
         """Take one sample (WOB [N], bit RPM [rev/min], TOB [N.m], ROP [m/s]) and classify."""
         if not (wob > 0 and rpm > 0 and rop > 0 and tob >= 0):
             return self._last  # off bottom or not rotating: nothing to learn
-        mse = mechanical_specific_energy(wob, rpm, tob, rop, self.bit_diameter)
-        doc = depth_of_cut(rop, rpm)
-        ds = drilling_strength(wob, doc, self.bit_diameter)
+        d = self.bit_diameter
+        if math.isfinite(wob + rpm + tob + rop):
+            # the indicators' own arithmetic on floats, without their checks, which the test
+            # above and the finite sum have made (tested bit for bit against the functions)
+            mse = mse_unchecked(wob, rpm, tob, rop, d)
+            doc = rop / (rpm / 60.0)
+            ds = wob / (doc * 0.5 * d)
+        else:  # an infinite reading: the documented functions say which
+            mse = mechanical_specific_energy(wob, rpm, tob, rop, d)
+            doc = depth_of_cut(rop, rpm)
+            ds = drilling_strength(wob, doc, d)
         sample = (mse, ds, mse / ds, doc, rop)
         if self._base_med is None:
             self._base.append(sample)

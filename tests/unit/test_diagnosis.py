@@ -1,4 +1,5 @@
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -99,3 +100,29 @@ def test_bad_settings():
         DysfunctionClassifier(0.0)
     with pytest.raises(ValueError, match="same length"):
         DysfunctionClassifier(D).classify([1.0], [1.0, 2.0], [1.0], [1.0])
+
+
+def test_the_baseline_is_the_documented_indicators_to_the_bit(rng):
+    # the classifier's MSE, DS, MSE/DS and DOC of a sample are the public functions' values:
+    # a baseline of one repeated sample has them as its medians, exactly
+    from drillsim.indicators import depth_of_cut, drilling_strength, mechanical_specific_energy
+
+    for _ in range(20):
+        wob, rpm = rng.uniform(1e3, 400e3), rng.uniform(5.0, 250.0)
+        tob, rop = rng.uniform(0.0, 40e3), rng.uniform(1e-5, 0.05)
+        clf = DysfunctionClassifier(D, window=5, baseline=5)
+        for _ in range(10):
+            last = clf.update(wob, rpm, tob, rop)
+        mse = mechanical_specific_energy(wob, rpm, tob, rop, D)
+        doc = depth_of_cut(rop, rpm)
+        ds = drilling_strength(wob, doc, D)
+        base = last.evidence
+        assert base["mse_base"] == mse and base["ds_base"] == ds
+        assert base["doc_base"] == doc and base["mse_ds_base"] == mse / ds
+        assert base["mse"] == 0.0  # the window is the baseline
+
+
+def test_an_infinite_reading_is_refused_by_name():
+    clf = DysfunctionClassifier(D)
+    with pytest.raises(ValueError, match="wob"):
+        clf.update(math.inf, 120.0, 5e3, 0.01)
