@@ -56,7 +56,7 @@ from drillsim.hydraulics import CirculatingSystem
 from drillsim.interface import RIG_STATES, Measurements, RigState, SetpointError, Setpoints
 from drillsim.mechanics.sheaves import deadline_reading, line_sums
 from drillsim.mechanics.string_loads import StringModel
-from drillsim.mechanics.torque_drag import MODES, geometry_kernel, td_kernel
+from drillsim.mechanics.torque_drag import MODES, geometry_kernel, td_surface_kernel
 from drillsim.scenario import Scenario, Well, assemble, load_scenario
 from drillsim.trajectory import Survey, minimum_curvature
 
@@ -155,8 +155,7 @@ def _loads(td_geometry, td_properties, mode, wob, tob):
     md, aa, ag, gg, cz = td_geometry
     w, mu, r = td_properties
     sign, rotating = MODES[mode]
-    tension, torque, _ = td_kernel(md, aa, ag, gg, cz, w, mu, r, 1.0, sign, rotating, -wob, tob)
-    return float(tension[0]), float(torque[0])
+    return td_surface_kernel(md, aa, ag, gg, cz, w, mu, r, 1.0, sign, rotating, -wob, tob)
 
 
 class Simulator:

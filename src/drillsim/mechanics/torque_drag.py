@@ -165,6 +165,18 @@ def geometry_kernel(inc, azi):  # pragma: no cover - compiled twin of course_geo
     return aa, ag, gg, cz
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _course(f, m, k, md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating):
+    # pragma: no cover - compiled; one course of the bottom-up recursion, shared by the kernels
+    wk = w[k] * (md[k + 1] - md[k])
+    q = f * f * aa[k] + 2.0 * f * wk * ag[k] + wk * wk * gg[k]
+    fn = corr * math.sqrt(q if q > 0.0 else 0.0)
+    f = f + wk * cos_m[k] + sign * mu[k] * fn
+    if rotating:
+        m = m + mu[k] * fn * r[k]
+    return f, m, fn
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def td_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
     # pragma: no cover - compiled; torque_drag_reference is the readable twin
@@ -177,16 +189,23 @@ def td_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bi
     f = f_bit
     m = m_bit
     for k in range(nc - 1, -1, -1):
-        wk = w[k] * (md[k + 1] - md[k])
-        q = f * f * aa[k] + 2.0 * f * wk * ag[k] + wk * wk * gg[k]
-        fn = corr * math.sqrt(q if q > 0.0 else 0.0)
-        normal[k] = fn
-        f = f + wk * cos_m[k] + sign * mu[k] * fn
-        if rotating:
-            m = m + mu[k] * fn * r[k]
+        f, m, normal[k] = _course(f, m, k, md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating)
         tension[k] = f
         torque[k] = m
     return tension, torque, normal
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def td_surface_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
+    """``td_kernel``'s tension and torque at the surface alone [N, N.m], the same recursion
+    without the three arrays it fills and returns (the simulator's per-step hookload and
+    surface torque: a third of the call's cost was building and returning them)."""
+    # pragma: no cover - compiled
+    f = f_bit
+    m = m_bit
+    for k in range(md.shape[0] - 2, -1, -1):
+        f, m, _ = _course(f, m, k, md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating)
+    return f, m
 
 
 def torque_drag_reference(md, inc, azi, w, mu, r, corr, sign, rotating, f_bit, m_bit):

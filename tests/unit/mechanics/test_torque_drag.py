@@ -5,7 +5,12 @@ import pytest
 
 from drillsim.mechanics import MODES, torque_drag, torque_drag_modes
 from drillsim.mechanics.torque_drag import MODES as _MODES
-from drillsim.mechanics.torque_drag import torque_drag_reference
+from drillsim.mechanics.torque_drag import (
+    geometry_kernel,
+    td_kernel,
+    td_surface_kernel,
+    torque_drag_reference,
+)
 
 
 def curved_well(rng, n=300):
@@ -29,6 +34,23 @@ def test_compiled_kernels_agree_with_reference(rng, mode):
     np.testing.assert_allclose(res.tension, t, rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(res.torque, m, rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(res.normal_force, fn, rtol=1e-9, atol=1e-6)
+
+
+@pytest.mark.parametrize("mode", list(_MODES))
+def test_the_surface_kernel_is_the_full_kernels_surface_to_the_bit(rng, mode):
+    # the simulator's per-step hookload and surface torque: the same recursion as the
+    # kernel behind torque_drag, so the same two numbers to the last bit
+    md, inc, azi = curved_well(rng)
+    nc = md.size - 1
+    w = rng.uniform(200.0, 1500.0, nc)
+    mu = rng.uniform(0.1, 0.4, nc)
+    r = rng.uniform(0.06, 0.1, nc)
+    geometry = geometry_kernel(np.asarray(inc, float), np.asarray(azi % 360, float))
+    sign, rotating = MODES[mode]
+    for wob, tob in ((5e4, 3e3), (0.0, 0.0), (-2e5, 0.0), (3e5, 2.5e4)):
+        args = (md, *geometry, w, mu, r, 1.0, sign, rotating, -wob, tob)
+        tension, torque, _ = td_kernel(*args)
+        assert td_surface_kernel(*args) == (tension[0], torque[0])
 
 
 def test_modes_batch_equals_single_calls(rng):
