@@ -19,7 +19,13 @@ from scipy import optimize
 from drillsim._validate import as_array, as_scalar
 from drillsim.drillstring import DrillString, buoyed_weight
 from drillsim.mechanics.buckling import helical_buckling_load, sinusoidal_buckling_load
-from drillsim.mechanics.torque_drag import MODES, TorqueDragResult, torque_drag
+from drillsim.mechanics.torque_drag import (
+    MODES,
+    TorqueDragResult,
+    _course_inputs,
+    td_kernel,
+    torque_drag,
+)
 from drillsim.trajectory.survey import Survey, minimum_curvature
 from drillsim.wellbore import Wellbore
 
@@ -298,10 +304,27 @@ class StringModel:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
         g = self.geometry(bit_depth)
+        # what the WOB does not change, once: the kernel's inputs (checked as torque_drag
+        # checks them) and each course's helical limit; the search's trials then run the
+        # kernel alone -- the same numbers :meth:`buckling` gives at each trial (tested)
+        courses = _course_inputs(
+            g.md, g.inc, g.azi, g.buoyed_weight, g.radius, g.friction, self.correction
+        )
+        helical = np.atleast_1d(
+            helical_buckling_load(
+                g.youngs_modulus,
+                g.moment_of_inertia,
+                g.buoyed_weight,
+                g.inc_mean,
+                g.radial_clearance,
+            )
+        )
+        sign, rotating = MODES[mode]
+        m_bit = as_scalar("tob", tob, unit="N.m")
 
         def margin(wob):
-            b = _buckling(g, self.loads(bit_depth, mode, wob, tob, geometry=g))
-            return float(np.min(b.helical_limit - b.compression))
+            tension = td_kernel(*courses, sign, rotating, -float(wob), m_bit)[0]
+            return float(np.min(helical - _compression(tension)))
 
         if margin(wob_cap) > 0:
             return float(wob_cap)
@@ -412,8 +435,13 @@ class StringModel:
         return CalibrationResult(mu, offset, rms, int(d.size), std)
 
 
+def _compression(tension):
+    """Effective compression per course: the larger of its two ends' [N], 0 in tension."""
+    return np.maximum(-np.minimum(tension[:-1], tension[1:]), 0.0)
+
+
 def _buckling(g: StringGeometry, res: TorqueDragResult) -> BucklingResult:
-    comp = np.maximum(-np.minimum(res.tension[:-1], res.tension[1:]), 0.0)
+    comp = _compression(res.tension)
     sin_lim = sinusoidal_buckling_load(
         g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
     )

@@ -306,6 +306,21 @@ def torque_drag(
     )[mode]
 
 
+def _course_inputs(md, inc, azi, buoyed_weight, radius, friction, correction):
+    """The kernels' inputs, checked: stations, course geometry, per-course weight, friction
+    and radius, and the correction (``(md, aa, ag, gg, cos_m, w, mu, r, corr)``)."""
+    md, inc, azi = _check_stations(md, inc, azi)
+    if md.size < 2:
+        raise ValueError("md needs at least two stations (the surface and the bit)")
+    nc = md.size - 1
+    w = per_course("buoyed_weight", buoyed_weight, nc, lo=0.0, lo_open=True, unit="N/m")
+    r = per_course("radius", radius, nc, lo=0.0, lo_open=True, unit="m")
+    mu = per_course("friction", friction, nc, lo=0.0, hi=1.0)
+    corr = as_scalar("correction", correction, lo=0.0, hi=2.0, lo_open=True)
+    aa, ag, gg, cos_m = geometry_kernel(inc, azi)
+    return md, aa, ag, gg, cos_m, w, mu, r, corr
+
+
 def torque_drag_modes(
     md,
     inc,
@@ -329,17 +344,11 @@ def torque_drag_modes(
     for mode in modes:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
-    md, inc, azi = _check_stations(md, inc, azi)
-    if md.size < 2:
-        raise ValueError("md needs at least two stations (the surface and the bit)")
-    nc = md.size - 1
-    w = per_course("buoyed_weight", buoyed_weight, nc, lo=0.0, lo_open=True, unit="N/m")
-    r = per_course("radius", radius, nc, lo=0.0, lo_open=True, unit="m")
-    mu = per_course("friction", friction, nc, lo=0.0, hi=1.0)
+    md, aa, ag, gg, cos_m, w, mu, r, corr = _course_inputs(
+        md, inc, azi, buoyed_weight, radius, friction, correction
+    )
     f_bit = -as_scalar("bit_force", bit_force, unit="N")
     m_bit = as_scalar("bit_torque", bit_torque, unit="N.m")
-    corr = as_scalar("correction", correction, lo=0.0, hi=2.0, lo_open=True)
-    aa, ag, gg, cos_m = geometry_kernel(inc, azi)
     out = {}
     for mode in modes:
         sign, rotating = MODES[mode]

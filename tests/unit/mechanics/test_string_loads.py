@@ -67,6 +67,22 @@ def test_max_wob_is_the_helical_onset():
     assert model.buckling(td, "sliding", wob * 1.01).helical.any()
 
 
+@pytest.mark.parametrize(("mode", "tob"), [("drilling", 0.0), ("drilling", 8e3), ("sliding", 4e3)])
+def test_max_wob_is_the_helical_onset_to_two_newtons(mode, tob):
+    # the search runs the kernel alone at each trial: the onset it finds is the one
+    # buckling() -- the whole torque & drag and the limits, checked -- gives, to the 1 N the
+    # search is asked for (2 N either side: its tolerance and round-off)
+    w = default_well()
+    model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
+    for depth in (1500.0, w.plan.total_depth):
+        wob = model.max_wob(depth, mode, tob=tob)
+        assert 0.0 < wob < 2e6
+        assert not model.buckling(depth, mode, wob - 2.0, tob).helical.any()
+        assert model.buckling(depth, mode, wob + 2.0, tob).helical.any()
+    with pytest.raises(ValueError, match="tob"):
+        model.max_wob(depth, mode, tob=math.nan)
+
+
 def test_broomstick_is_ordered():
     w = default_well()
     model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
