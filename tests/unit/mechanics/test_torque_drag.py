@@ -20,13 +20,19 @@ def curved_well(rng, n=300):
     return md, inc, azi
 
 
-@pytest.mark.parametrize("mode", list(_MODES))
-def test_compiled_kernels_agree_with_reference(rng, mode):
+def curved_string(rng):
+    """A curved well and a string in it: stations, and weight, friction and radius per course."""
     md, inc, azi = curved_well(rng)
     nc = md.size - 1
     w = rng.uniform(200.0, 1500.0, nc)
     mu = rng.uniform(0.1, 0.4, nc)
     r = rng.uniform(0.06, 0.1, nc)
+    return md, inc, azi, w, mu, r
+
+
+@pytest.mark.parametrize("mode", list(_MODES))
+def test_compiled_kernels_agree_with_reference(rng, mode):
+    md, inc, azi, w, mu, r = curved_string(rng)
     res = torque_drag(md, inc, azi, w, r, mu, mode, bit_force=5e4, bit_torque=3e3)
     sign, rotating = MODES[mode]
     t, m, fn = torque_drag_reference(md, inc, azi % 360, w, mu, r, 1.0, sign, rotating, -5e4, 3e3)
@@ -40,11 +46,7 @@ def test_compiled_kernels_agree_with_reference(rng, mode):
 def test_the_surface_kernel_is_the_full_kernels_surface_to_the_bit(rng, mode):
     # the simulator's per-step hookload and surface torque: the same recursion as the
     # kernel behind torque_drag, so the same two numbers to the last bit
-    md, inc, azi = curved_well(rng)
-    nc = md.size - 1
-    w = rng.uniform(200.0, 1500.0, nc)
-    mu = rng.uniform(0.1, 0.4, nc)
-    r = rng.uniform(0.06, 0.1, nc)
+    md, inc, azi, w, mu, r = curved_string(rng)
     geometry = geometry_kernel(np.asarray(inc, float), np.asarray(azi % 360, float))
     sign, rotating = MODES[mode]
     for wob, tob in ((5e4, 3e3), (0.0, 0.0), (-2e5, 0.0), (3e5, 2.5e4)):
