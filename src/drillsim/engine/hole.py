@@ -106,6 +106,15 @@ class Hole:
         The hole above the start (the plan's stations to the casing shoe).
     total_depth : float
         The planned TD [m]: a station is kept there too.
+
+    Attributes
+    ----------
+    md, inc, azi : list of float
+        The stations, every metre [m, deg, deg].
+    depth : float
+        Measured depth of the bit [m].
+    xyz : tuple of float
+        The bit's position (north, east, TVD) [m].
     """
 
     def __init__(self, above: Survey, total_depth: float):
@@ -114,9 +123,21 @@ class Hole:
         self.inc = list(above.inc)
         self.azi = list(above.azi)
         self.positions = [np.array(p) for p in zip(above.north, above.east, above.tvd, strict=True)]
-        self.position = np.array([above.north[-1], above.east[-1], above.tvd[-1]])
-        self.tangent = unit_tangent(above.inc[-1], above.azi[-1])
+        # the bit's position and the hole's tangent there, as floats: the compiled step takes
+        # and gives floats, and the step's readings read them every step
+        self.xyz = (float(above.north[-1]), float(above.east[-1]), float(above.tvd[-1]))
+        self._tangent = tuple(float(x) for x in unit_tangent(above.inc[-1], above.azi[-1]))
         self.depth = float(above.md[-1])
+
+    @property
+    def position(self) -> np.ndarray:
+        """The bit's position (north, east, TVD) [m] (a new array: :attr:`xyz` as floats)."""
+        return np.array(self.xyz)
+
+    @property
+    def tangent(self) -> np.ndarray:
+        """The hole's unit tangent at the bit (north, east, down) [-] (a new array)."""
+        return np.array(self._tangent)
 
     def extend(
         self,
@@ -142,22 +163,20 @@ class Hole:
         walk, drop : float
             The formation's walk rate and the BHA's drop tendency [deg/30 m].
         """
-        t, p = self.tangent, self.position
         ux, uy, uz, px, py, pz = extend_kernel(
-            float(t[0]), float(t[1]), float(t[2]), float(p[0]), float(p[1]), float(p[2]),
+            *self._tangent, *self.xyz,
             float(length), float(steering_ratio), float(tool_dls), float(toolface),
             float(walk), float(drop),
         )  # fmt: skip
-        t_new = np.array((ux, uy, uz))
-        self.position = np.array((px, py, pz))
-        self.tangent = t_new
+        self._tangent = (ux, uy, uz)
+        self.xyz = (px, py, pz)
         self.depth += length
         if self.depth - self.md[-1] >= STATION_SPACING or self.depth >= self.total_depth:
-            inc, azi = direction_angles(t_new)
+            inc, azi = direction_angles(self._tangent)
             self.md.append(self.depth)
             self.inc.append(inc)
             self.azi.append(azi)
-            self.positions.append(self.position.copy())
+            self.positions.append(np.array(self.xyz))
 
     def inc_azi_at(self, md: float) -> tuple[float, float]:
         """The hole's true inclination and azimuth at a measured depth [deg]."""
@@ -170,7 +189,7 @@ class Hole:
     @property
     def inc_azi(self) -> tuple[float, float]:
         """Inclination and azimuth at the bit [deg]."""
-        return direction_angles(self.tangent)
+        return direction_angles(self._tangent)
 
     def survey(self, name: str = "drilled") -> Survey:
         """The hole's stations (every metre) by minimum curvature."""

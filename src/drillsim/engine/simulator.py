@@ -795,7 +795,7 @@ class Simulator:
             clipped=tuple(st.clipped),
         )
         inc, azi = self.hole.inc_azi
-        pos = self.hole.position
+        pos = self.hole.xyz
         self.truth = {
             "wob": self.wob,
             "tob": self.tob,

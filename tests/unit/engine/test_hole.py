@@ -54,3 +54,24 @@ def test_a_full_bend_builds_the_tools_dogleg():
     chord = float(np.linalg.norm(x[3:]))
     beta = math.radians(6.0)
     assert chord == pytest.approx(30.0 * math.sin(beta / 2) / (beta / 2), rel=1e-4)
+
+
+def test_the_hole_grows_by_the_kernel_and_hands_out_copies():
+    # the hole's bit position and tangent are the compiled step's, and what it hands out is
+    # a copy: writing to it does not move the bit
+    from drillsim.engine.hole import Hole
+    from drillsim.trajectory import minimum_curvature
+
+    above = minimum_curvature([0.0, 500.0, 800.0], [0.0, 0.0, 12.0], [0.0, 0.0, 75.0])
+    hole = Hole(above, 2000.0)
+    x = (*unit_tangent(12.0, 75.0), above.north[-1], above.east[-1], above.tvd[-1])
+    for _ in range(7):
+        hole.extend(0.37, 0.6, 5.0, 130.0, 0.4, 0.1)
+        x = extend_kernel(*x, 0.37, 0.6, 5.0, 130.0, 0.4, 0.1)
+    assert tuple(hole.tangent) == x[:3] and hole.xyz == x[3:]
+    assert tuple(hole.position) == x[3:]
+    # a station once a metre or more is drilled past the last: every third step of 0.37 m
+    assert hole.md[-3:] == pytest.approx([800.0, 801.11, 802.22])
+    hole.position[2] += 100.0
+    hole.tangent[0] = 0.0
+    assert hole.xyz == x[3:] and tuple(hole.tangent) == x[:3]
