@@ -49,7 +49,7 @@ from drillsim.dynamics.laws import ConstantSpeed, SoftTorque
 from drillsim.dynamics.string_model import MUD_DAMPING, TorsionalModel
 from drillsim.engine.hole import Hole
 from drillsim.engine.rig_crew import RigCrew
-from drillsim.engine.sensors import Sensor
+from drillsim.engine.sensors import Sensor, draw_noise
 from drillsim.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.formation import formation_at
 from drillsim.hydraulics import CirculatingSystem
@@ -150,6 +150,20 @@ class HoleModels:
     axial_stiffness: float  # [N/m]
 
 
+def _channels_read(rotating: bool, flowing: bool, pumps_on: bool) -> tuple[str, ...]:
+    """The sensors a step reads, in the order it reads them: every reading with the top
+    drive turning, the flow channels with flow, the standpipe and the MWD with the pumps on
+    (the MWD's pulses need them)."""
+    return (
+        "hookload",
+        *(("torque", "rpm") if rotating else ()),
+        *(("spp",) if pumps_on else ()),
+        *(("flow_in", "flow_out") if flowing else ()),
+        "block",
+        *(("mwd_inc", "mwd_azi", "mwd_tf", "mwd_rpm") if pumps_on else ()),
+    )
+
+
 def _loads(td_geometry, td_properties, mode, wob, tob):
     """Hookload [N] and surface torque [N.m] of the soft-string kernel in a mode."""
     md, aa, ag, gg, cz = td_geometry
@@ -220,6 +234,8 @@ class Simulator:
         def sensor(c):
             return Sensor(c.noise, c.bias, c.delay, self.rng)
 
+        #: standard normal draws a step's readings take, by which channels it reads
+        self._noise_draws: dict[tuple[bool, bool, bool], int] = {}
         self.sensors = {
             "hookload": sensor(s.hookload),
             "torque": sensor(s.torque),
@@ -765,35 +781,51 @@ class Simulator:
         )
         s = self.sensors
         t = self.t
-        hookload = s["hookload"].read(t, hook_ind)
+        pumps_on = flow > _PUMPS_ON
+        # the noise of every channel read this step in one draw of the run's generator, taken
+        # by the readings in the order they are read (the numbers a draw each would give)
+        key = (rpm > 0, flow > 0, pumps_on)
+        n = self._noise_draws.get(key)
+        if n is None:
+            n = self._noise_draws[key] = sum(s[c].noise > 0.0 for c in _channels_read(*key))
+        draws = draw_noise(self.rng, n)
+        hookload = s["hookload"].read(t, hook_ind, draws)
         wob_surface = max(st.rotating_weight - hook_true, 0.0)
         spp_true = st.circulation.standpipe_pressure if flow > 0 else 0.0
         mwd_depth = max(self.hole_depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
         inc_s, azi_s = self.hole.inc_azi_at(mwd_depth)
-        pumps_on = flow > _PUMPS_ON
         surface_torque = st.surface_torque
+        # the channels in _channels_read's order
         meas = Measurements(
             time=t,
             rig_state=self._state_code(on_bottom, st.sliding),
             hookload=hookload,
-            surface_torque=max(s["torque"].read(t, surface_torque), 0.0) if rpm > 0 else 0.0,
-            surface_rpm=max(s["rpm"].read(t, rpm), 0.0) if rpm > 0 else 0.0,
-            spp=s["spp"].read(t, spp_true) if pumps_on else 0.0,
-            flow_in=max(s["flow_in"].read(t, flow), 0.0) if flow > 0 else 0.0,
-            flow_out=max(s["flow_out"].read(t, flow), 0.0) if flow > 0 else 0.0,
-            block_position=s["block"].read(t, self._block_position()),
+            surface_torque=(
+                max(s["torque"].read(t, surface_torque, draws), 0.0) if rpm > 0 else 0.0
+            ),
+            surface_rpm=max(s["rpm"].read(t, rpm, draws), 0.0) if rpm > 0 else 0.0,
+            spp=s["spp"].read(t, spp_true, draws) if pumps_on else 0.0,
+            flow_in=max(s["flow_in"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
+            flow_out=max(s["flow_out"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
+            block_position=s["block"].read(t, self._block_position(), draws),
             bit_depth=self.bit_depth,
             hole_depth=self.hole_depth,
             rop=self.rop,
             wob=wob_surface,
             mwd_depth=mwd_depth,
-            mwd_inc=s["mwd_inc"].read(t, inc_s) if pumps_on else math.nan,
-            mwd_azi=s["mwd_azi"].read(t, azi_s) % 360.0 if pumps_on else math.nan,
-            mwd_toolface=s["mwd_tf"].read(t, self.toolface) % 360.0 if pumps_on else math.nan,
-            mwd_bit_rpm=max(s["mwd_rpm"].read(t, st.bit_rpm), 0.0) if pumps_on else math.nan,
+            mwd_inc=s["mwd_inc"].read(t, inc_s, draws) if pumps_on else math.nan,
+            mwd_azi=s["mwd_azi"].read(t, azi_s, draws) % 360.0 if pumps_on else math.nan,
+            mwd_toolface=(
+                s["mwd_tf"].read(t, self.toolface, draws) % 360.0 if pumps_on else math.nan
+            ),
+            mwd_bit_rpm=(
+                max(s["mwd_rpm"].read(t, st.bit_rpm, draws), 0.0) if pumps_on else math.nan
+            ),
             surveys=self.crew.due_surveys(t),
             clipped=tuple(st.clipped),
         )
+        if next(draws, None) is not None:  # a channel list out of step with the readings
+            raise RuntimeError("the step drew more sensor noise than its readings took")
         inc, azi = self.hole.inc_azi
         pos = self.hole.xyz
         self.truth = {

@@ -13,7 +13,7 @@ from drillsim.engine import (
     TopDrive,
     stopping_distance,
 )
-from drillsim.engine.sensors import Sensor
+from drillsim.engine.sensors import Sensor, draw_noise
 from drillsim.interface import RigState
 
 
@@ -80,6 +80,24 @@ def test_sensor_delay_and_noise():
     noisy = Sensor(2.0, 0.0, 0.0, np.random.default_rng(1))
     vals = np.array([noisy.read(t, 10.0) for t in range(4000)])
     assert vals.std() == pytest.approx(2.0, rel=0.05)  # 4000 samples: 2 % sampling error
+
+
+def test_readings_from_the_steps_draws_are_the_readings_drawn_one_by_one():
+    # a step draws its channels' noise at once; each reading takes the number a draw of its
+    # own would have given, a noiseless sensor takes none
+    def channels(seed):
+        rng = np.random.default_rng(seed)
+        return rng, [Sensor(n, 0.5, d, rng) for n, d in ((2.0, 0.0), (0.0, 3.0), (0.7, 2.0))]
+
+    rng_a, one_by_one = channels(11)
+    rng_b, at_once = channels(11)
+    for t in range(50):
+        truths = (100.0 + t, -3.0 * t, 0.25 * t)
+        a = [s.read(float(t), x) for s, x in zip(one_by_one, truths, strict=True)]
+        draws = draw_noise(rng_b, 2)  # two of the three channels are noisy
+        b = [s.read(float(t), x, draws) for s, x in zip(at_once, truths, strict=True)]
+        assert a == b and next(draws, None) is None
+    assert rng_a.random() == rng_b.random()  # both generators left at the same state
 
 
 def test_same_seed_same_run():
