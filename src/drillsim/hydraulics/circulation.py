@@ -378,6 +378,7 @@ class CirculatingSystem:
         self.nozzle_area = as_scalar("nozzle_area", nozzle_area, lo=0.0, lo_open=True, unit="m^2")
         self.surface = surface or SurfaceEquipment()
         self._friction: dict = {}  # flow rate -> the kernel's losses at it (see solve)
+        self._fields: dict = {}  # flow rate -> a solution's fields at it (_result_fields)
         self.drive_pressure_drop = drive_pressure_drop
         self._build_sections()
 
@@ -468,12 +469,28 @@ class CirculatingSystem:
             # the arrays' own sums are np.sum's reduction without its dispatch, and the
             # nozzles' drop is bit_nozzle_pressure_drop's arithmetic on floats (both tested
             # equal): a pump search computes new rates every step
-            string, tj_in_sum = float(pipe_loss.sum()), float(tj_in.sum())
-            annulus, tj_out_sum = float(ann_loss.sum()), float(tj_out.sum())
-            surface = float(self.surface.pressure_loss(q, rho))
-            bit = _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0
-            # the result's fields that follow from the flow alone, which every solve at this
-            # rate shares (solve adds the four that follow the ROP and the drive's load)
+            add = np.add.reduce
+            hit = (
+                out,
+                float(add(pipe_loss)),
+                float(add(tj_in)),
+                float(add(ann_loss)),
+                float(add(tj_out)),
+                float(self.surface.pressure_loss(q, rho)),
+                _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
+            )
+            if len(self._friction) >= _FRICTION_RATES:
+                self._friction.clear()
+            self._friction[q] = hit
+        return hit
+
+    def _result_fields(self, q: float) -> dict:
+        """The fields of a solution at flow ``q`` that follow from the flow alone, which
+        every solve at this rate shares (solve adds the four that follow the ROP and the
+        drive's load); built once per rate that is solved, not per rate a pump search tries."""
+        fields = self._fields.get(q)
+        if fields is None:
+            out, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
             fields = {
                 "string": string,
                 "tool_joints_in": tj_in_sum,
@@ -489,17 +506,16 @@ class CirculatingSystem:
                 "pipe_velocity": out[4],
                 "annulus_regime_code": out[7],
                 "pipe_regime_code": out[6],
-                "annulus_loss": ann_loss,
-                "pipe_loss": pipe_loss,
-                "mud_density": rho,
-                "tool_joint_out_loss": tj_out,
-                "tool_joint_in_loss": tj_in,
+                "annulus_loss": out[1],
+                "pipe_loss": out[0],
+                "mud_density": self.mud_density,
+                "tool_joint_out_loss": out[3],
+                "tool_joint_in_loss": out[2],
             }
-            hit = (out, string, tj_in_sum, annulus, tj_out_sum, surface, bit, fields)
-            if len(self._friction) >= _FRICTION_RATES:
-                self._friction.clear()
-            self._friction[q] = hit
-        return hit
+            if len(self._fields) >= _FRICTION_RATES:
+                self._fields.clear()
+            self._fields[q] = fields
+        return fields
 
     def standpipe_pressure(
         self, flow_rate: float, *, rop: float = 0.0, cuttings_density: float = 2600.0
@@ -510,7 +526,7 @@ class CirculatingSystem:
         in the same order, without building the result: the pumps' flow search calls it.
         """
         q = flow_rate
-        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit, _ = self._friction_at(q)
+        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
 
@@ -549,7 +565,7 @@ class CirculatingSystem:
         a caller that has made them (the simulator's per-step call).
         """
         q = as_scalar("flow_rate", flow_rate, lo=0.0, hi=0.2, unit="m^3/s") if check else flow_rate
-        fields = self._friction_at(q)[7]
+        fields = self._result_fields(q)
         drive, phi, cut = self._load_terms(q, rop, cuttings_density, transport_ratio, check)
         # built from the fields this flow rate shares, without the frozen dataclass's
         # __init__ (24 object.__setattr__ calls, 3 % of a step): the same values, field by
