@@ -122,7 +122,6 @@ class Hole:
         self.md = list(above.md)
         self.inc = list(above.inc)
         self.azi = list(above.azi)
-        self.positions = [np.array(p) for p in zip(above.north, above.east, above.tvd, strict=True)]
         # the bit's position and the hole's tangent there, as floats: the compiled step takes
         # and gives floats, and the step's readings read them every step
         self.xyz = (float(above.north[-1]), float(above.east[-1]), float(above.tvd[-1]))
@@ -176,7 +175,6 @@ class Hole:
             self.md.append(self.depth)
             self.inc.append(inc)
             self.azi.append(azi)
-            self.positions.append(np.array(self.xyz))
 
     def inc_azi_at(self, md: float) -> tuple[float, float]:
         """The hole's true inclination and azimuth at a measured depth [deg]."""
