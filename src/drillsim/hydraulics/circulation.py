@@ -228,6 +228,98 @@ def circulation_kernel(
     return out
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _block_sum(a, lo, n):  # pragma: no cover - compiled
+    # numpy's pairwise summation of at most 128 values: a plain loop from 0 under 8, eight
+    # interleaved partial sums combined in pairs, then the remainder
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    m = n - n % 8
+    for i in range(8, m, 8):
+        j = lo + i
+        r0 += a[j]
+        r1 += a[j + 1]
+        r2 += a[j + 2]
+        r3 += a[j + 3]
+        r4 += a[j + 4]
+        r5 += a[j + 5]
+        r6 += a[j + 6]
+        r7 += a[j + 7]
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    for i in range(m, n):
+        res += a[lo + i]
+    return res
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def pairwise_sum(a, lo, n):  # pragma: no cover - compiled
+    """``numpy.add.reduce(a[lo:lo + n])`` to the last bit: numpy's pairwise summation of
+    float64 (blocks of up to 128 values, halved above; the halving is walked with a stack of
+    its own: a cached compiled function must not call itself), for the kernels that sum their
+    own arrays (tested against numpy)."""
+    if n <= 128:
+        return _block_sum(a, lo, n)
+    los = np.empty(64, np.int64)
+    ns = np.empty(64, np.int64)
+    phase = np.zeros(64, np.int64)
+    left = np.empty(64)
+    sp = 0
+    los[0], ns[0] = lo, n
+    ret = 0.0
+    while sp >= 0:
+        first, count = los[sp], ns[sp]
+        if count <= 128:
+            ret = _block_sum(a, first, count)
+            sp -= 1
+            continue
+        half = count // 2
+        half -= half % 8
+        if phase[sp] == 0:  # the first half
+            phase[sp] = 1
+            sp += 1
+            los[sp], ns[sp], phase[sp] = first, half, 0
+        elif phase[sp] == 1:  # the first half is in: the second
+            left[sp] = ret
+            phase[sp] = 2
+            sp += 1
+            los[sp], ns[sp], phase[sp] = first + half, count - half, 0
+        else:  # both halves in
+            ret = left[sp] + ret
+            sp -= 1
+    return ret
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def loss_sums(out):  # pragma: no cover - compiled
+    """The sums of :func:`circulation_kernel`'s pipe, tool-joint-in, annulus and
+    tool-joint-out losses [Pa], as numpy sums them."""
+    n = out.shape[1]
+    return (
+        pairwise_sum(out[0], 0, n),
+        pairwise_sum(out[2], 0, n),
+        pairwise_sum(out[1], 0, n),
+        pairwise_sum(out[3], 0, n),
+    )
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def circulation_sums_kernel(
+    q, rho, eta, tau0, length, pipe_id, pipe_od, hole, roughness, tj_od, tj_id, joint_length
+):  # pragma: no cover - compiled
+    """:func:`loss_sums` of :func:`circulation_kernel` at ``q``, without returning its array:
+    what the pumps' flow search needs at each rate it tries."""
+    return loss_sums(
+        circulation_kernel(
+            q, rho, eta, tau0, length, pipe_id, pipe_od, hole, roughness, tj_od, tj_id, joint_length
+        )
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class CirculationResult:
     """The circulating pressures for one flow rate, term by term.
@@ -445,37 +537,40 @@ class CirculatingSystem:
             if self.length[i] > 0
         ]
 
+    def _kernel_args(self, q: float) -> tuple:
+        """:func:`circulation_kernel`'s arguments at flow ``q``."""
+        rh = self.rheology
+        return (
+            q,
+            self.mud_density,
+            rh.plastic_viscosity,
+            rh.yield_point,
+            self.length,
+            self.pipe_id,
+            self.pipe_od,
+            self.hole,
+            self.roughness,
+            self.tj_od,
+            self.tj_id,
+            self.joint_length,
+        )
+
     def _friction_at(self, q: float):
-        """The kernel's losses at flow ``q`` and their sums, computed once per flow rate."""
-        rho = self.mud_density
+        """The sums of the kernel's losses at flow ``q``, the surface equipment's and the
+        nozzles' [Pa], computed once per flow rate: ``(string, tool_joints_in, annulus,
+        tool_joints_out, surface, bit)``."""
         hit = self._friction.get(q)
         if hit is None:
-            pv, yp = self.rheology.plastic_viscosity, self.rheology.yield_point
-            out = circulation_kernel(
-                q,
-                rho,
-                pv,
-                yp,
-                self.length,
-                self.pipe_id,
-                self.pipe_od,
-                self.hole,
-                self.roughness,
-                self.tj_od,
-                self.tj_id,
-                self.joint_length,
-            )
-            pipe_loss, ann_loss, tj_in, tj_out = out[:4]
-            # the arrays' own sums are np.sum's reduction without its dispatch, and the
-            # nozzles' drop is bit_nozzle_pressure_drop's arithmetic on floats (both tested
-            # equal): a pump search computes new rates every step
-            add = np.add.reduce
+            rho = self.mud_density
+            # the section losses' sums as numpy sums them, without the array (a pump search
+            # tries new rates every step), and the nozzles' drop is bit_nozzle_pressure_drop's
+            # arithmetic on floats (both tested equal)
+            string, tj_in, annulus, tj_out = circulation_sums_kernel(*self._kernel_args(q))
             hit = (
-                out,
-                float(add(pipe_loss)),
-                float(add(tj_in)),
-                float(add(ann_loss)),
-                float(add(tj_out)),
+                string,
+                tj_in,
+                annulus,
+                tj_out,
                 float(self.surface.pressure_loss(q, rho)),
                 _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
             )
@@ -490,7 +585,8 @@ class CirculatingSystem:
         drive's load); built once per rate that is solved, not per rate a pump search tries."""
         fields = self._fields.get(q)
         if fields is None:
-            out, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
+            string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
+            out = circulation_kernel(*self._kernel_args(q))  # the sections' arrays
             fields = {
                 "string": string,
                 "tool_joints_in": tj_in_sum,
@@ -526,7 +622,7 @@ class CirculatingSystem:
         in the same order, without building the result: the pumps' flow search calls it.
         """
         q = flow_rate
-        _, string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
+        string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
 

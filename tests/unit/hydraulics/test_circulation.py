@@ -213,3 +213,41 @@ def test_a_solution_holds_every_field_and_its_own_load():
     assert fast.cuttings > slow.cuttings > 0.0
     assert fast.cuttings_concentration > slow.cuttings_concentration
     assert slow.cuttings == s.solve(flow, rop=5 / 3600).cuttings  # the later solve left it alone
+
+
+def test_the_kernels_sums_are_numpys_to_the_bit(rng):
+    # the pumps' search sums the section losses in compiled code: numpy's pairwise summation
+    # of float64 to the last bit, at every length its three branches cover (a numpy that sums
+    # otherwise fails here, not silently in a run)
+    from drillsim.hydraulics.circulation import pairwise_sum
+
+    for n in [*range(0, 40), 63, 64, 65, 127, 128, 129, 255, 256, 300, 1000, 4099]:
+        for _ in range(20):
+            x = rng.standard_normal(n) * 10.0 ** rng.uniform(-3.0, 7.0, n)
+            assert pairwise_sum(x, 0, n) == float(np.add.reduce(x)), n
+            if n > 3:  # a slice, as the kernels sum rows
+                assert pairwise_sum(x, 3, n - 3) == float(np.add.reduce(x[3:])), n
+
+
+def test_the_searchs_sums_are_the_solutions(rng):
+    # a rate the pumps' search tries (sums only, no arrays) and a solved rate give the same
+    # terms: the sums of the solution's own arrays, as numpy sums them
+    from drillsim.hydraulics.circulation import circulation_sums_kernel, loss_sums
+
+    _, s = system()
+    for flow in rng.uniform(0.001, 0.08, 30):
+        r = s.solve(float(flow), rop=0.01)
+        assert circulation_sums_kernel(*_kernel_args(s, float(flow))) == (
+            r.string,
+            r.tool_joints_in,
+            r.annulus,
+            r.tool_joints_out,
+        )
+        out = np.stack([r.pipe_loss, r.annulus_loss, r.tool_joint_in_loss, r.tool_joint_out_loss])
+        assert loss_sums(out) == (r.string, r.tool_joints_in, r.annulus, r.tool_joints_out)
+
+
+def _kernel_args(s, flow):
+    rh = s.rheology
+    return (flow, s.mud_density, rh.plastic_viscosity, rh.yield_point, s.length, s.pipe_id,
+            s.pipe_od, s.hole, s.roughness, s.tj_od, s.tj_id, s.joint_length)  # fmt: skip
