@@ -555,22 +555,20 @@ class CirculatingSystem:
             self.joint_length,
         )
 
-    def _friction_at(self, q: float):
+    def _friction_at(self, q: float, out=None):
         """The sums of the kernel's losses at flow ``q``, the surface equipment's and the
         nozzles' [Pa], computed once per flow rate: ``(string, tool_joints_in, annulus,
-        tool_joints_out, surface, bit)``."""
+        tool_joints_out, surface, bit)``. ``out``: the kernel's array at ``q``, when the
+        caller has it, summed instead of running the kernel again."""
         hit = self._friction.get(q)
         if hit is None:
             rho = self.mud_density
             # the section losses' sums as numpy sums them, without the array (a pump search
             # tries new rates every step), and the nozzles' drop is bit_nozzle_pressure_drop's
             # arithmetic on floats (both tested equal)
-            string, tj_in, annulus, tj_out = circulation_sums_kernel(*self._kernel_args(q))
+            sums = circulation_sums_kernel(*self._kernel_args(q)) if out is None else loss_sums(out)
             hit = (
-                string,
-                tj_in,
-                annulus,
-                tj_out,
+                *sums,
                 float(self.surface.pressure_loss(q, rho)),
                 _nozzle_drop(q, rho, self.nozzle_area) if q > 0 else 0.0,
             )
@@ -585,8 +583,8 @@ class CirculatingSystem:
         drive's load); built once per rate that is solved, not per rate a pump search tries."""
         fields = self._fields.get(q)
         if fields is None:
-            string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
             out = circulation_kernel(*self._kernel_args(q))  # the sections' arrays
+            string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q, out)
             fields = {
                 "string": string,
                 "tool_joints_in": tj_in_sum,
