@@ -44,7 +44,9 @@ import numpy as np
 from drillsim._validate import as_scalar
 from drillsim.indicators import (
     depth_of_cut,
+    doc_unchecked,
     drilling_strength,
+    ds_unchecked,
     mechanical_specific_energy,
     mse_unchecked,
 )
@@ -168,8 +170,8 @@ class DysfunctionClassifier:
             # the indicators' own arithmetic on floats, without their checks, which the test
             # above and the finite sum have made (tested bit for bit against the functions)
             mse = mse_unchecked(wob, rpm, tob, rop, d)
-            doc = rop / (rpm / 60.0)
-            ds = wob / (doc * 0.5 * d)
+            doc = doc_unchecked(rop, rpm)
+            ds = ds_unchecked(wob, doc, d)
         else:  # an infinite reading: the documented functions say which
             mse = mechanical_specific_energy(wob, rpm, tob, rop, d)
             doc = depth_of_cut(rop, rpm)

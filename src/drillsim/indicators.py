@@ -87,7 +87,13 @@ def depth_of_cut(rop, rpm):
     """
     r = as_array("rop", rop, lo=0.0, unit="m/s", ndim=None)
     n = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min", ndim=None)
-    return scalar_or_array(r / (n / 60.0))
+    return scalar_or_array(doc_unchecked(r, n))
+
+
+def doc_unchecked(rop, rpm):
+    """:func:`depth_of_cut` without the checks, for a caller that has made them (the
+    classifier's per-sample call); floats or arrays [m/rev]."""
+    return rop / (rpm / 60.0)
 
 
 def drilling_strength(wob, doc, bit_diameter):
@@ -126,7 +132,13 @@ def drilling_strength(wob, doc, bit_diameter):
     _, d = _bit_area(bit_diameter)
     w = as_array("wob", wob, lo=0.0, unit="N", ndim=None)
     c = as_array("doc", doc, lo=0.0, lo_open=True, unit="m/rev", ndim=None)
-    return scalar_or_array(w / (c * 0.5 * d))
+    return scalar_or_array(ds_unchecked(w, c, d))
+
+
+def ds_unchecked(wob, doc, bit_diameter):
+    """:func:`drilling_strength` without the checks, for a caller that has made them (the
+    classifier's per-sample call); floats or arrays [Pa]."""
+    return wob / (doc * 0.5 * bit_diameter)
 
 
 def mse_ds_ratio(mse, ds):
