@@ -52,19 +52,20 @@ def confined_compressive_strength(ucs, friction_angle, differential_pressure):
 
 def _ccs(ucs, friction_angle, differential_pressure):
     """:func:`confined_compressive_strength` without the checks (arrays or numpy floats in)."""
-    s = np.sin(np.radians(friction_angle))
-    dp = differential_pressure
-    return ucs + dp + 2.0 * dp * s / (1.0 - s)
+    return _mohr_coulomb(ucs, np.sin(np.radians(friction_angle)), differential_pressure)
+
+
+def _mohr_coulomb(ucs, sin_phi, dp):
+    """``UCS + dP + 2 dP sin(phi) / (1 - sin(phi))`` [Pa], floats or arrays."""
+    return ucs + dp + 2.0 * dp * sin_phi / (1.0 - sin_phi)
 
 
 def ccs_unchecked(ucs: float, friction_angle: float, differential_pressure: float) -> float:
     """:func:`confined_compressive_strength` for a caller that has checked its arguments (the
     simulator's per-step call): floats in [Pa, deg, Pa], ``differential_pressure >= 0``."""
-    # on floats: the same IEEE operations, in the same order, as _ccs applies to arrays (numpy's
-    # radians and sin of a float64 are the C library's, as math's are; tested bit for bit)
-    s = math.sin(math.radians(friction_angle))
-    dp = differential_pressure
-    return ucs + dp + 2.0 * dp * s / (1.0 - s)
+    # on floats: numpy's radians and sin of a float64 are the C library's, as math's are
+    # (tested bit for bit against the array form)
+    return _mohr_coulomb(ucs, math.sin(math.radians(friction_angle)), differential_pressure)
 
 
 def akbari_mse(
