@@ -310,15 +310,7 @@ class StringModel:
         courses = _course_inputs(
             g.md, g.inc, g.azi, g.buoyed_weight, g.radius, g.friction, self.correction
         )
-        helical = np.atleast_1d(
-            helical_buckling_load(
-                g.youngs_modulus,
-                g.moment_of_inertia,
-                g.buoyed_weight,
-                g.inc_mean,
-                g.radial_clearance,
-            )
-        )
+        helical = _helical_limit(g)
         sign, rotating = MODES[mode]
         m_bit = as_scalar("tob", tob, unit="N.m")
 
@@ -445,10 +437,16 @@ def _buckling(g: StringGeometry, res: TorqueDragResult) -> BucklingResult:
     sin_lim = sinusoidal_buckling_load(
         g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
     )
-    hel_lim = helical_buckling_load(
-        g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
+    return BucklingResult(g.md[:-1], g.md[1:], comp, np.atleast_1d(sin_lim), _helical_limit(g))
+
+
+def _helical_limit(g: StringGeometry) -> np.ndarray:
+    """Each course's helical-buckling load [N] (:func:`helical_buckling_load`)."""
+    return np.atleast_1d(
+        helical_buckling_load(
+            g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
+        )
     )
-    return BucklingResult(g.md[:-1], g.md[1:], comp, np.atleast_1d(sin_lim), np.atleast_1d(hel_lim))
 
 
 def vertical_survey(depth: float, step: float = 30.0) -> Survey:
