@@ -38,9 +38,8 @@ def test_one_seed_gives_the_same_episode_bit_for_bit(short_55m):
     b, _ = _episode(well, 7, actions)
     assert info_a["td_reached"]  # a whole episode: the well drilled to TD
     assert a.tobytes() == b.tobytes()
-    c, _ = _episode(
-        well, 8, actions, steps=20
-    )  # another seed, another episode (the sensors' noise)
+    # another seed, another episode (the sensors' noise)
+    c, _ = _episode(well, 8, actions, steps=20)
     assert a[: c.size].tobytes() != c.tobytes()
 
 
