@@ -259,9 +259,10 @@ def _block_sum(a, lo, n):  # pragma: no cover - compiled
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def pairwise_sum(a, lo, n):  # pragma: no cover - compiled
     """``numpy.add.reduce(a[lo:lo + n])`` to the last bit: numpy's pairwise summation of
-    float64 (blocks of up to 128 values, halved above; the halving is walked with a stack of
-    its own: a cached compiled function must not call itself), for the kernels that sum their
-    own arrays (tested against numpy)."""
+    float64 (``pairwise_sum`` in numpy's ``_core/src/umath/loops_utils.h.src``: blocks of up
+    to 128 values, halved above; the halving is walked with a stack of its own, as a cached
+    compiled function must not call itself), for the kernels that sum their own arrays
+    (tested against numpy at every length its branches cover)."""
     if n <= 128:
         return _block_sum(a, lo, n)
     los = np.empty(64, np.int64)
