@@ -116,6 +116,11 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
     inv_lin = 1.0 / jlin
     k_out = 0
     surface_torque = 0.0
+    countdown = 0  # steps to the next sample (a counter, not step % every, on every step)
+    contact = False
+    for i in range(n):
+        if M[i] > 0.0:
+            contact = True
     for step in range(n_steps + 1):
         t = step * dt
         # the speeds are at half steps: the first kick is half a step, from w0 at t = 0 to
@@ -126,8 +131,13 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
             th_td = w_set0 * t
             w_td = w_set0
         # -- spring torques --------------------------------------------------------------------
-        for i in range(1, n):
-            T[i] = K[i] * (th[i - 1] - th[i]) + CS[i] * (w[i - 1] - w[i])
+        # without contact friction, after the first step and with a spring above node 0, the
+        # springs below node 0 are computed in the node loop (below), each just ahead of the
+        # node it drives, from the same angles and speeds: the same values, one pass
+        fused = not contact and step > 0 and not rigid and b > 0
+        if not fused:
+            for i in range(1, n):
+                T[i] = K[i] * (th[i - 1] - th[i]) + CS[i] * (w[i - 1] - w[i])
         if mode == 3:
             T[0] = 0.0
         elif not rigid:
@@ -157,7 +167,8 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
                 surface_torque = tm
         else:
             surface_torque = T[0]
-        record = step % every == 0
+        record = countdown == 0
+        countdown = every - 1 if record else countdown - 1
         if record:
             # speeds live at half steps: the sample at t is the mean of the speeds before and
             # after it (completed below, after the update), angles are at t
@@ -179,7 +190,31 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
                 start = 1
             elif mode == 3:
                 start = 0
-        for i in range(start, b):
+        lo = start
+        if fused:
+            # no node has contact and the kick is a full step: every inverse is the fixed
+            # one, and the loop has no branch (the same operations, in the same order, as the
+            # general loop below takes for these nodes)
+            ti = T[0]
+            for i in range(b):
+                tn = K[i + 1] * (th[i] - th[i + 1]) + CS[i + 1] * (w[i] - w[i + 1])
+                T[i + 1] = tn
+                w[i] += kick * (ti - tn - C[i] * w[i]) * inv_lin[i]
+                th[i] += dt * w[i]
+                ti = tn
+            lo = b
+        elif not contact and step > 0:
+            # the same without fusing (a rigid spring 0): node 0 is driven by the motor
+            if start == 0 and b > 0:
+                drive = T[0] if not rigid else tm
+                w[0] += kick * (drive - T[1] - C[0] * w[0]) * inv_lin[0]
+                th[0] += dt * w[0]
+                lo = 1
+            for i in range(lo, b):
+                w[i] += kick * (T[i] - T[i + 1] - C[i] * w[i]) * inv_lin[i]
+                th[i] += dt * w[i]
+            lo = b
+        for i in range(lo, b):
             if i == 0:
                 drive = T[0] if not rigid else tm
             else:

@@ -8,6 +8,7 @@ from drillsim.dynamics import (
     CoulombFriction,
     FreeEnd,
     PISpeedControl,
+    SoftTorque,
     SmoothStribeckFriction,
     StribeckFriction,
     natural_frequencies,
@@ -34,6 +35,34 @@ def test_compiled_kernel_agrees_with_plain_python(rng):
     for a, b in zip(fast[:6], slow[:6], strict=True):
         # same arithmetic in the same order: agreement to rounding
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("top", [5e4, np.inf], ids=["spring-0", "rigid-spring-0"])
+@pytest.mark.parametrize("mode", ["constant", "pi", "soft"])
+def test_no_contact_loop_agrees_with_the_general_loop(rng, top, mode):
+    # Without contact friction the kernel takes a branch-free node loop. A contact torque of
+    # 1e-300 N.m on one node sends it down the general loop instead, and there that torque
+    # is below the rounding of every term it is added to (C w, the inertia), so both loops
+    # must give the same bits.
+    n = 7
+    J = rng.uniform(1.0, 50.0, n)
+    K = np.concatenate([[top], rng.uniform(1e3, 1e4, n - 1)])
+    C = rng.uniform(0.5, 5.0, n)
+    CS = rng.uniform(0.0, 2.0, n)
+    surf = {
+        "constant": ConstantSpeed(80.0),
+        "pi": PISpeedControl(80.0, 500.0, 200.0, 20.0, 2e4),
+        "soft": SoftTorque(80.0, 500.0, 200.0, 20.0, 2e4, 3e3, 2.0),
+    }[mode].kernel_params()
+    bit = StribeckFriction(3e3, 2e3, 20.0).kernel_params()
+    tiny = np.zeros(n)
+    tiny[3] = 1e-300
+    common = (0.1, surf, bit, 1e-3, 4000, 7, np.zeros(n), np.zeros(n))
+    fast = simulate_kernel(J, K, C, CS, np.zeros(n), *common)
+    general = simulate_kernel(J, K, C, CS, tiny, *common)
+    assert fast[1].std() > 0.0  # the bit moves: the comparison is not of two rests
+    for a, b in zip(fast, general, strict=True):
+        np.testing.assert_array_equal(a, b)
 
 
 def test_coulomb_limit_cycle_matches_the_textbook():
