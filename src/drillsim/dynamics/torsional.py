@@ -116,6 +116,9 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
     inv_lin = 1.0 / jlin
     k_out = 0
     surface_torque = 0.0
+    # a rigidly driven node 0 turns at the set speed: its mud and contact drag are constants
+    node0_drag = C[0] * w_set0
+    node0_contact = M[0] * math.tanh(w_set0 / eps)
     countdown = 0  # steps to the next sample (a counter, not step % every, on every step)
     contact = False
     for i in range(n):
@@ -162,7 +165,7 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
         # -- record -----------------------------------------------------------------------------
         if rigid:
             if mode == 0:
-                surface_torque = T[1] + C[0] * w_set0 + M[0] * math.tanh(w_set0 / eps)
+                surface_torque = T[1] + node0_drag + node0_contact
             else:
                 surface_torque = tm
         else:

@@ -193,6 +193,30 @@ def test_pi_top_drive_reaches_its_setpoint():
     assert np.mean(r.bit_rpm[-500:]) == pytest.approx(90.0, abs=0.5)
 
 
+@pytest.mark.parametrize("top", [5e4, np.inf], ids=["spring-0", "rigid-spring-0"])
+def test_steady_surface_torque_is_the_sum_of_the_drags(top):
+    # A string turning steadily at the set speed W with a free bit: no spring winds any more,
+    # and the top drive carries every node's mud drag C_i W and wall contact
+    # M_i tanh(W / eps), node 0's included.
+    J = np.array([5.0, 20.0, 20.0, 80.0])
+    C = np.array([3.0, 6.0, 6.0, 12.0])
+    M = np.array([400.0, 150.0, 0.0, 250.0])
+    r = simulate_torsional(
+        J,
+        [top, 2e4, 2e4, 2e4],
+        C,
+        ConstantSpeed(60.0),
+        NO_BIT,
+        duration=300.0,
+        contact_torque=M,
+        contact_speed_rpm=6.0,
+    )
+    w = 60.0 * RPM
+    expected = C.sum() * w + (M * np.tanh(w / (6.0 * RPM))).sum()
+    # 300 s is 40 times the slowest decay time J_i / C_i (about 7 s): settled to 1e-6
+    assert r.surface_torque[-1] == pytest.approx(expected, rel=1e-6)
+
+
 def test_smooth_friction_has_no_stuck_phase():
     r = simulate_torsional(
         [1.0, 100.0],
