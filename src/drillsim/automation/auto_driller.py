@@ -207,6 +207,8 @@ class AutoDriller:
             c.gain,
             plant_lags=[self.block.response_time, 0.0],
         )
+        # the perturbation's room the window keeps [N, rev/min], floats for its projection
+        self._esc_room = (float(c.wob_amplitude), float(c.rpm_amplitude))
         self.window = OperatingWindow()
         self.window.margin = c.rpm_amplitude + 5.0
         self.manager = MitigationManager(c.dwell)
@@ -535,12 +537,13 @@ class AutoDriller:
         """The optimiser's WOB and RPM (or the roadmap's pair without it), and its objective."""
         wob_lo, wob_hi, rpm_lo, rpm_hi = box
         wob_hi_road = road.wob_max if road.wob_max is not None else math.inf
-        amp = self.esc.amplitude
+        aw, ar = self._esc_room
         lo = (wob_lo, rpm_lo)
         hi = (wob_hi, rpm_hi)
+        project_pair = self.window.project_pair
 
         def project(u):
-            return self.window.project(u, amp)
+            return project_pair(u[0], u[1], aw, ar)
 
         if self.external is not None:
             # an outside policy's pair (command()), held inside the driller's window; the

@@ -107,25 +107,41 @@ class ExtremumSeeker:
         self._inputs = tuple(
             zip(self.omega.tolist(), self.phase.tolist(), self.amplitude.tolist(), strict=True)
         )
-        self.estimate = np.zeros_like(p)
+        self._n = p.size
         self.reset(np.zeros_like(p))
+
+    # the state is kept as lists of floats, what the step computes on; its users read arrays
+    @property
+    def estimate(self) -> np.ndarray:
+        """``u_hat``: the inputs without their perturbation, in their units."""
+        return np.array(self._est)
+
+    @property
+    def xi(self) -> np.ndarray:
+        """The low-passed demodulated objective of each input, ``xi_bar_i``."""
+        return np.array(self._xi)
+
+    @property
+    def gradient(self) -> np.ndarray:
+        """The slope estimate ``g_i = dJ/du_i`` [objective unit per input unit]."""
+        return np.array(self._grad)
 
     @property
     def n_inputs(self) -> int:
-        return int(self.amplitude.size)
+        return self._n
 
     def reset(self, estimate, *, keep_phase: bool = False) -> None:
         """Start (again) from ``estimate``, the filters empty."""
         u = np.array(estimate, dtype=float).reshape(-1)
         if u.size != self.n_inputs:
             raise ValueError(f"estimate needs {self.n_inputs} values, got {u.size}")
-        self.estimate = u
+        self._est = u.tolist()
         if not keep_phase:
             self.t = 0.0
         self._eta = None
         self._jref = None
-        self.xi = np.zeros(self.n_inputs)
-        self.gradient = np.zeros(self.n_inputs)
+        self._xi = [0.0] * self._n
+        self._grad = [0.0] * self._n
         self.objective = math.nan
 
     @property
@@ -176,7 +192,7 @@ class ExtremumSeeker:
         t, gain, jref = self.t, self.gain, self._jref
         xi, gradient, estimate = [], [], []
         for (om, ph, amp), x, e, lo_i, hi_i in zip(
-            self._inputs, self.xi.tolist(), self.estimate.tolist(), lo, hi, strict=True
+            self._inputs, self._xi, self._est, lo, hi, strict=True
         ):
             demod = j_hp * math.sin(om * t - ph)
             x = x + a_l * (demod - x)
@@ -185,18 +201,16 @@ class ExtremumSeeker:
             xi.append(x)
             gradient.append(g)
             estimate.append(e + gain * (span * span) * g / jref * dt)
-        self.xi = np.array(xi)
-        self.gradient = np.array(gradient)
-        self.estimate = self._project(estimate, lo, hi, project)
+        self._xi = xi
+        self._grad = gradient
+        self._est = estimate = self._project(estimate, lo, hi, project)
         self.objective = j
         self.t = t = t + dt
         # the inputs to apply (:attr:`current`), clipped to the box
         return np.array(
             [
                 min(max(e + amp * math.sin(om * t), lo_i), hi_i)
-                for (om, _, amp), e, lo_i, hi_i in zip(
-                    self._inputs, self.estimate.tolist(), lo, hi, strict=True
-                )
+                for (om, _, amp), e, lo_i, hi_i in zip(self._inputs, estimate, lo, hi, strict=True)
             ]
         )
 
@@ -205,14 +219,14 @@ class ExtremumSeeker:
         try:
             out = [float(x) for x in values]
         except TypeError:  # one number for every input
-            return [float(values)] * len(self._inputs)
-        if len(out) != len(self._inputs):
-            raise ValueError(f"{name} needs {len(self._inputs)} values, got {len(out)}")
+            return [float(values)] * self._n
+        if len(out) != self._n:
+            raise ValueError(f"{name} needs {self._n} values, got {len(out)}")
         return out
 
-    def _project(self, u, lo, hi, project):
+    def _project(self, u, lo, hi, project) -> list:
         """``u`` into ``[lo + a, hi - a]`` (each bound no further in than the box's middle),
-        then through ``project``; lo, hi are sequences of floats."""
+        then through ``project``; lo, hi are sequences of floats. A list of floats."""
         out = []
         for u_i, (_, _, amp), lo_i, hi_i in zip(u, self._inputs, lo, hi, strict=True):
             mid = 0.5 * (lo_i + hi_i)
@@ -220,11 +234,11 @@ class ExtremumSeeker:
             inner_hi = max(hi_i - amp, mid)
             out.append(min(max(float(u_i), inner_lo), inner_hi))
         if project is not None:
-            return np.asarray(project(out), dtype=float)
-        return np.array(out)
+            return [float(x) for x in project(out)]
+        return out
 
     def constrain(self, lo, hi, project=None) -> None:
         """Project the estimate into a new window without stepping (the window moved)."""
-        self.estimate = self._project(
-            self.estimate.tolist(), self._bounds("lo", lo), self._bounds("hi", hi), project
+        self._est = self._project(
+            self._est, self._bounds("lo", lo), self._bounds("hi", hi), project
         )

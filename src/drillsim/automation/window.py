@@ -156,30 +156,36 @@ class OperatingWindow:
             and rpm >= self.rpm_floor(wob) - 1e-9
         )
 
-    def project(self, u, amplitude=(0.0, 0.0)):
+    def project(self, u, amplitude=(0.0, 0.0)) -> np.ndarray:
         """The nearest allowed (WOB, RPM) to ``u``: RPM is raised to the floor where the top
         drive allows it, else WOB is lowered until the floor comes within reach.
 
         ``amplitude`` keeps a perturbation's room from the edges.
         """
-        aw, ar = float(amplitude[0]), float(amplitude[1])
+        return np.array(
+            self.project_pair(float(u[0]), float(u[1]), float(amplitude[0]), float(amplitude[1]))
+        )
+
+    def project_pair(self, wob: float, rpm: float, aw: float, ar: float) -> tuple[float, float]:
+        """:meth:`project` on floats: ``wob`` [N] and ``rpm`` [rev/min] with the
+        perturbation's room ``aw`` [N] and ``ar`` [rev/min]; the projected pair."""
         lo_w, hi_w = self.wob_lo + aw, max(self.wob_hi - aw, self.wob_lo + aw)
         lo_r, hi_r = self.rpm_lo + ar, max(self.rpm_hi - ar, self.rpm_lo + ar)
-        w = min(max(float(u[0]), lo_w), hi_w)
-        r = min(max(float(u[1]), lo_r), hi_r)
+        w = min(max(wob, lo_w), hi_w)
+        r = min(max(rpm, lo_r), hi_r)
         need = self.rpm_floor(w + aw) + ar
         if r >= need:
-            return np.array([w, r])
+            return w, r
         if need <= hi_r:
-            return np.array([w, need])
+            return w, need
         # lower WOB until the floor is reachable (bisection on the monotone floor)
         a, b = lo_w, w
         if self.rpm_floor(a + aw) + ar > hi_r:
-            return np.array([lo_w, hi_r])  # nothing is safe: the gentlest corner
+            return lo_w, hi_r  # nothing is safe: the gentlest corner
         for _ in range(40):
             mid = 0.5 * (a + b)
             if self.rpm_floor(mid + aw) + ar <= hi_r:
                 a = mid
             else:
                 b = mid
-        return np.array([a, max(r, self.rpm_floor(a + aw) + ar)])
+        return a, max(r, self.rpm_floor(a + aw) + ar)
