@@ -1,6 +1,7 @@
 """The simulator's speed and memory, side by side with an earlier version, on the same machine.
 
-    python benchmarks/bench_simulator.py [--baseline REV] [--no-baseline] [--json FILE]
+    python benchmarks/bench_simulator.py [--baseline REV] [--no-baseline] [--repeat N]
+                                         [--json FILE]
 
 Timed in one run, each case in a process of its own (so its peak resident memory is its own):
 
@@ -15,6 +16,11 @@ Timed in one run, each case in a process of its own (so its peak resident memory
   is measured, not remembered;
 - a fixed yardstick, minimum curvature of 100,000 stations with wellpathpy (``pip install
   '.[bench]'``), so that figures from different machines can be compared.
+
+With ``--repeat N`` every case runs N times, this version and the baseline one after the
+other in each round (so that a machine that slows down or speeds up during the run weighs on
+both alike), and each case reports its fastest run: one run's figures scatter by 10-20 % on a
+shared machine.
 
 Printed: simulated time, wall time, the real-time factor, peak RSS, and the ratios.
 """
@@ -131,27 +137,53 @@ def yardstick() -> float | None:
     return best
 
 
+def keep_fastest(figures: dict, key: str, new: dict) -> None:
+    """Keep in ``figures[key]`` the faster of its run so far and ``new`` (with the count)."""
+    old = figures.get(key)
+    runs = 1 if old is None else old["runs"] + 1
+    if old is not None:
+        faster = (
+            new["step_us"] < old["step_us"]
+            if "step_us" in new
+            else new["realtime_factor"] > old["realtime_factor"]
+        )
+        if not faster:
+            new = old
+    figures[key] = {**new, "runs": runs}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE_REV, help="git revision to compare with")
     ap.add_argument("--no-baseline", action="store_true", help="time this version only")
+    ap.add_argument(
+        "--repeat", type=int, default=1, help="runs of each case; the fastest is reported"
+    )
     ap.add_argument("--json", type=Path, help="write the figures here")
     args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error(f"--repeat must be 1 or more, got {args.repeat}")
     stick = yardstick()
-    now = {f"{k}-{d}": run(k, d) for k, d in CASES}
-    before = {}
-    if not args.no_baseline:
-        with tempfile.TemporaryDirectory() as tmp:
-            src = baseline_checkout(args.baseline, Path(tmp) / "baseline")
-            try:
-                before = {f"{k}-{d}": run(k, d, src) for k, d in CASES}
-            finally:
+    now: dict = {}
+    before: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        src = None if args.no_baseline else baseline_checkout(args.baseline, Path(tmp) / "base")
+        try:
+            for _ in range(args.repeat):
+                for k, d in CASES:
+                    keep_fastest(now, f"{k}-{d}", run(k, d))
+                    if src is not None:
+                        keep_fastest(before, f"{k}-{d}", run(k, d, src))
+        finally:
+            if src is not None:
                 subprocess.run(
                     ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(src.parent)],
                     check=False,
                     capture_output=True,
                 )
     print("simulator, every model active, 1 s physics step, 1 Hz log")
+    if args.repeat > 1:
+        print(f"  each case the fastest of {args.repeat} runs")
     if stick is not None:
         print(f"  yardstick: wellpathpy minimum curvature, 100,000 stations: {stick * 1e3:.1f} ms")
     for label, figures in (("this version", now), (f"baseline {args.baseline}", before)):
