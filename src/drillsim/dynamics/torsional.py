@@ -207,7 +207,8 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
                 ti = tn
             lo = b
         elif not contact and step > 0:
-            # the same without fusing (a rigid spring 0): node 0 is driven by the motor
+            # the same, unfused, with a rigid spring 0: node 0 turns with the top drive at
+            # its set speed (skipped), or the drive's motor torque drives it
             if start == 0 and b > 0:
                 drive = T[0] if not rigid else tm
                 w[0] += kick * (drive - T[1] - C[0] * w[0]) * inv_lin[0]
