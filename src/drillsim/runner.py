@@ -23,6 +23,9 @@ readings, the truth and the controller's status -- in the channels of
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import importlib.metadata
 import inspect
 import math
 import pickle
@@ -53,6 +56,7 @@ __all__ = [
     "Frame",
     "RunResult",
     "Runner",
+    "code_build",
     "make_runner",
     "resume_run",
     "run_scenario",
@@ -87,6 +91,59 @@ _COUNTERS = (
     "_override",
     "_limits",
 )
+
+
+def code_build() -> dict:
+    """The drillsim that runs here: its installed ``version`` and ``code``, a SHA-256 of its
+    Python sources (every ``.py`` file of the package, by path and content).
+
+    A checkpoint keeps the plant's and the controller's objects as they were; a resumed run
+    drills on the same way only with the code that wrote them, so :meth:`Runner.resume`
+    compares the checkpoint's build with this one.
+    """
+    version, code = _build()
+    return {"version": version, "code": code}
+
+
+@functools.cache
+def _build() -> tuple[str, str]:
+    """:func:`code_build`'s figures, computed once a process (about 10 ms)."""
+    root = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    try:
+        version = importlib.metadata.version("drillsim")
+    except importlib.metadata.PackageNotFoundError:  # sources on the path, not installed
+        version = "unknown"
+    return version, digest.hexdigest()
+
+
+def _restore(blob: bytes, run_id: int) -> dict:
+    """A checkpoint's state, if this build of drillsim wrote it; a ValueError that says why
+    not otherwise (before anything of the run is touched)."""
+    here = code_build()
+    advice = (
+        "a resumed run drills on the same way only with the code that wrote its checkpoint: "
+        f"resume it with that drillsim, or run the scenario again (this is drillsim "
+        f"{here['version']}, code {here['code'][:12]})"
+    )
+    try:
+        state = pickle.loads(blob)  # the user's own store: trusted like code
+    except Exception as exc:
+        raise ValueError(
+            f"run {run_id}'s checkpoint cannot be read ({type(exc).__name__}: {exc}); {advice}"
+        ) from None
+    build = state.get("build") if isinstance(state, dict) else None
+    if build != here:
+        wrote = (
+            "an earlier drillsim"
+            if not isinstance(build, dict)
+            else f"drillsim {build.get('version')}, code {str(build.get('code'))[:12]}"
+        )
+        raise ValueError(f"run {run_id}'s checkpoint was written by {wrote}; {advice}")
+    return state
 
 
 @dataclass
@@ -411,6 +468,7 @@ class Runner:
         commit. A controller that cannot be saved (an outside program's proxy) turns the
         checkpoints off, said once as an event; the run goes on."""
         state = {
+            "build": code_build(),  # resumed only by the same code (see resume)
             "simulator": self.simulator,
             "controller": self.controller,
             "measurements": self.measurements,
@@ -447,8 +505,9 @@ class Runner:
         Raises
         ------
         ValueError
-            Unknown run, a run finished or alive in another process, or without a
-            checkpoint.
+            Unknown run, a run finished or alive in another process, without a checkpoint,
+            or with a checkpoint another build of drillsim wrote (:func:`code_build`); the
+            run is then left as it was.
         FileNotFoundError
             No run store in ``store_dir``.
         """
@@ -456,11 +515,13 @@ class Runner:
         try:
             info = store.run(run_id)
             cp = store.checkpoint(run_id)
+            state = None
+            if info["state"] == "interrupted" and cp is not None:
+                state = _restore(cp["state"], run_id)  # before anything recorded is removed
             writer = store.reopen(run_id)  # checks the state, removes what follows cp
         except BaseException:
             store.close()
             raise
-        state = pickle.loads(cp["state"])  # the user's own store: trusted like code
         sim, ctl = state["simulator"], state["controller"]
         extra = dict(info.get("extra") or {})
         extra.setdefault("driller", type(ctl).__name__)

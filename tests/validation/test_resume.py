@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import signal
 import sqlite3
 import subprocess
@@ -14,7 +15,7 @@ import time
 import numpy as np
 import pytest
 
-from drillsim.runner import Runner, make_runner, resume_run, run_scenario
+from drillsim.runner import Runner, code_build, make_runner, resume_run, run_scenario
 from drillsim.store import RunStore
 
 #: Summary entries that depend on the machine's clock, not on the run.
@@ -74,6 +75,79 @@ def test_resume_refuses_a_finished_run(reference):
     store = RunStore(folder)
     assert store.runs()[0]["state"] == "finished"  # and left as it was
     store.close()
+
+
+def _interrupted_with_checkpoint(folder, steps_after: int = 300) -> int:
+    """A `short` run checkpointed at 600 s, drilled on ``steps_after`` steps and left as a
+    dead process leaves it; the log rows it has."""
+    r = make_runner("short", folder, driller="roadmap")
+    r.checkpoints = False
+    r.start()
+    for _ in range(600):
+        r.step()
+    r.checkpoint()
+    for _ in range(steps_after):
+        r.step()
+    r.writer.commit()
+    r.store.db.execute("UPDATE runs SET pid = NULL WHERE id = ?", (r.writer.run_id,))
+    r.store.db.commit()
+    rows = len(r.store.log(1))
+    r.store.close()
+    return rows
+
+
+def _rewrite_checkpoint(folder, blob: bytes) -> None:
+    with sqlite3.connect(folder / "drillsim.sqlite") as con:
+        con.execute("UPDATE checkpoints SET state = ? WHERE run_id = 1", (blob,))
+
+
+def _checkpoint_state(folder) -> dict:
+    with sqlite3.connect(folder / "drillsim.sqlite") as con:
+        blob = con.execute("SELECT state FROM checkpoints WHERE run_id = 1").fetchone()[0]
+    return pickle.loads(blob)
+
+
+def _left_as_it_was(folder, rows: int) -> None:
+    store = RunStore(folder)
+    try:
+        assert store.runs()[0]["state"] == "interrupted"
+        assert len(store.log(1)) == rows  # nothing drilled after the checkpoint was removed
+        assert store.integrity_ok()
+    finally:
+        store.close()
+
+
+def test_a_checkpoint_records_the_build_that_wrote_it(tmp_path):
+    _interrupted_with_checkpoint(tmp_path, steps_after=0)
+    build = _checkpoint_state(tmp_path)["build"]
+    assert build == code_build()
+    assert len(build["code"]) == 64  # a SHA-256 of the package's sources, in hex
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ("another build", "written by drillsim 0.0.1, code 000000000000"),
+        ("no build", "written by an earlier drillsim"),
+        ("unreadable", "cannot be read"),
+    ],
+)
+def test_resume_refuses_a_checkpoint_of_another_build_and_keeps_the_run(tmp_path, change, message):
+    rows = _interrupted_with_checkpoint(tmp_path)
+    state = _checkpoint_state(tmp_path)
+    if change == "another build":
+        state["build"] = {"version": "0.0.1", "code": "0" * 64}
+        blob = pickle.dumps(state)
+    elif change == "no build":  # as the checkpoints of drillsim before the build was kept
+        del state["build"]
+        blob = pickle.dumps(state)
+    else:
+        blob = b"not a pickle"
+    _rewrite_checkpoint(tmp_path, blob)
+    with pytest.raises(ValueError, match=message) as err:
+        Runner.resume(tmp_path, 1)
+    assert "run the scenario again" in str(err.value)
+    _left_as_it_was(tmp_path, rows)
 
 
 def _kill_and_resume(folder, delay: float):
