@@ -566,7 +566,9 @@ class AutoDriller:
             if not self._esc_running:
                 self.esc.resync(objective)
                 self._esc_running = True
-            u = self.esc.step(objective, dt, lo, hi, project)
+            # the seeker's step through the window's projection, compiled (the same numbers as
+            # esc.step(objective, dt, lo, hi, project))
+            u = self.esc.step_in_window(objective, dt, lo, hi, self.window, self._esc_room)
             self._track_best(objective)
         else:
             self._esc_running = False

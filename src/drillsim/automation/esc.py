@@ -28,11 +28,53 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from drillsim._validate import as_array, as_scalar
+from drillsim.automation.window import project_kernel, py_max, py_min
 
 __all__ = ["ExtremumSeeker"]
+
+
+@numba.njit(cache=True, nogil=True)
+def seek_kernel(j, dt, lo0, lo1, hi0, hi1, eta, jref, t, x0, x1, e0, e1, inputs, omega_h,
+                omega_l, gain, aw, ar, wob_lo, wob_hi, rpm_lo, rpm_hi, floor_wob, floor_rpm,
+                learned, margin):  # fmt: skip
+    """:meth:`ExtremumSeeker.step` of two inputs through an operating window's projection,
+    compiled, the same operations in the same order: the objective ``j``, the period ``dt``
+    [s], the box, the state (``eta``, ``jref``, ``t`` [s], the filters ``x0``, ``x1``, the
+    estimate ``e0``, ``e1``), the inputs' (omega [rad/s], phase [rad], amplitude) as the
+    rows of ``inputs``, the filters' constants, the window's room (``aw`` [N], ``ar``
+    [rev/min]) and :meth:`OperatingWindow.kernel_args`. Returns the new state, the slopes
+    and the inputs to apply: ``(eta, jref, t, x0, x1, g0, g1, e0, e1, u0, u1)``."""
+    # pragma: no cover - compiled; the same code runs uncompiled as seek_kernel.py_func
+    om0, ph0, a0 = inputs[0, 0], inputs[0, 1], inputs[0, 2]
+    om1, ph1, a1 = inputs[1, 0], inputs[1, 1], inputs[1, 2]
+    eta += py_min(omega_h * dt, 1.0) * (j - eta)
+    jref += py_min(dt / 600.0, 1.0) * (py_max(abs(j), 1e-12) - jref)
+    j_hp = j - eta
+    a_l = py_min(omega_l * dt, 1.0)
+    x0 = x0 + a_l * (j_hp * math.sin(om0 * t - ph0) - x0)
+    g0 = 2.0 * x0 / a0
+    span = py_max(hi0 - lo0, 1e-12)
+    e0 = e0 + gain * (span * span) * g0 / jref * dt
+    x1 = x1 + a_l * (j_hp * math.sin(om1 * t - ph1) - x1)
+    g1 = 2.0 * x1 / a1
+    span = py_max(hi1 - lo1, 1e-12)
+    e1 = e1 + gain * (span * span) * g1 / jref * dt
+    # the box less the amplitude (no further in than its middle), then the window
+    mid = 0.5 * (lo0 + hi0)
+    e0 = py_min(py_max(e0, py_min(lo0 + a0, mid)), py_max(hi0 - a0, mid))
+    mid = 0.5 * (lo1 + hi1)
+    e1 = py_min(py_max(e1, py_min(lo1 + a1, mid)), py_max(hi1 - a1, mid))
+    e0, e1 = project_kernel(
+        e0, e1, aw, ar, wob_lo, wob_hi, rpm_lo, rpm_hi, floor_wob, floor_rpm, learned, margin
+    )
+    t = t + dt
+    u0 = py_min(py_max(e0 + a0 * math.sin(om0 * t), lo0), hi0)
+    u1 = py_min(py_max(e1 + a1 * math.sin(om1 * t), lo1), hi1)
+    return eta, jref, t, x0, x1, g0, g1, e0, e1, u0, u1
 
 
 class ExtremumSeeker:
@@ -108,6 +150,7 @@ class ExtremumSeeker:
             zip(self.omega.tolist(), self.phase.tolist(), self.amplitude.tolist(), strict=True)
         )
         self._n = p.size
+        self._inputs_array = np.array(self._inputs)  # the same, as seek_kernel takes them
         self.reset(np.zeros_like(p))
 
     # the state is kept as lists of floats, what the step computes on; its users read arrays
@@ -213,6 +256,42 @@ class ExtremumSeeker:
                 for (om, _, amp), e, lo_i, hi_i in zip(self._inputs, estimate, lo, hi, strict=True)
             ]
         )
+
+    def step_in_window(self, objective, dt, lo, hi, window, room) -> np.ndarray:
+        """:meth:`step` of two inputs (WOB [N], RPM [rev/min]) with ``project`` the window's
+        projection keeping ``room`` (:meth:`OperatingWindow.project_pair`'s ``aw``, ``ar``),
+        compiled (:func:`seek_kernel`): the same numbers.
+
+        Parameters
+        ----------
+        objective, dt, lo, hi
+            As :meth:`step`.
+        window : OperatingWindow
+        room : tuple of float
+            [N, rev/min].
+        """
+        if self._n != 2:
+            raise ValueError(f"step_in_window takes a seeker of 2 inputs, this one has {self._n}")
+        j = float(objective)
+        if not math.isfinite(j):
+            raise ValueError(f"objective must be finite, got {objective!r}")
+        lo = self._bounds("lo", lo)
+        hi = self._bounds("hi", hi)
+        if self._eta is None:
+            self._eta = j
+        if self._jref is None:
+            self._jref = max(abs(j), 1e-12)
+        (x0, x1), (e0, e1) = self._xi, self._est
+        eta, jref, t, x0, x1, g0, g1, e0, e1, u0, u1 = seek_kernel(
+            j, float(dt), lo[0], lo[1], hi[0], hi[1], float(self._eta), float(self._jref),
+            float(self.t), x0, x1, e0, e1, self._inputs_array, float(self.omega_h),
+            float(self.omega_l), float(self.gain), float(room[0]), float(room[1]),
+            *window.kernel_args(),
+        )  # fmt: skip
+        self._eta, self._jref, self.t = eta, jref, t
+        self._xi, self._grad, self._est = [x0, x1], [g0, g1], [e0, e1]
+        self.objective = j
+        return np.array([u0, u1])
 
     def _bounds(self, name: str, values) -> list:
         """A bound of the box as one float per input (a single value holds for all)."""

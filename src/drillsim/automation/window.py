@@ -20,11 +20,12 @@ from __future__ import annotations
 import bisect
 import math
 
+import numba
 import numpy as np
 
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 
-__all__ = ["OperatingWindow", "predicted_rpm_floor"]
+__all__ = ["OperatingWindow", "floor_kernel", "predicted_rpm_floor", "project_kernel"]
 
 #: The velocity weakening the controller assumes for the rock it has not seen stick-slip in:
 #: static over kinetic bit friction 1.6 and a Stribeck speed of 30 rev/min (docs/dynamics.md).
@@ -85,6 +86,88 @@ def predicted_rpm_floor(
     return floor
 
 
+# -- compiled twins of OperatingWindow.rpm_floor and .project_pair ---------------------------
+# for the optimiser's step (drillsim.automation.esc), which runs them every control period;
+# the methods are their reference, and a test holds the two to the same bits.
+
+
+@numba.njit(cache=True, inline="always")
+def py_max(a, b):
+    """Python's ``max(a, b)`` of two floats: ``a`` unless ``b`` is larger (the first of
+    equal values, NaN kept where Python keeps it)."""
+    return b if b > a else a
+
+
+@numba.njit(cache=True, inline="always")
+def py_min(a, b):
+    """Python's ``min(a, b)`` of two floats: ``a`` unless ``b`` is smaller."""
+    return b if b < a else a
+
+
+@numba.njit(cache=True, nogil=True)
+def floor_kernel(wob, rpm_lo, floor_wob, floor_rpm, learned, margin):
+    """:meth:`OperatingWindow.rpm_floor` compiled [rev/min]: ``wob`` [N], the box's
+    ``rpm_lo`` [rev/min], the predicted floor's grid ``floor_wob`` [N] and ``floor_rpm``
+    [rev/min] (empty: none), the ``learned`` stick-slip points as rows (WOB [N], RPM
+    [rev/min]), and their ``margin`` [rev/min]."""
+    # pragma: no cover - compiled; the same code runs uncompiled as floor_kernel.py_func
+    floor = rpm_lo
+    n = floor_wob.shape[0]
+    if n > 0:
+        lo, hi = 0, n  # bisect.bisect_left, step for step
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if floor_wob[mid] < wob:
+                lo = mid + 1
+            else:
+                hi = mid
+        k = lo
+        if k <= 0:
+            f = floor_rpm[0]
+        elif k >= n:
+            f = floor_rpm[n - 1]
+        else:
+            f0, f1 = floor_rpm[k - 1], floor_rpm[k]
+            if math.isinf(f0) or math.isinf(f1):
+                f = py_max(f0, f1)
+            else:
+                f = f0 + (f1 - f0) * (wob - floor_wob[k - 1]) / (floor_wob[k] - floor_wob[k - 1])
+        floor = py_max(floor, f)
+    for i in range(learned.shape[0]):
+        if wob >= learned[i, 0] - 1.0:
+            floor = py_max(floor, learned[i, 1] + margin)
+    return floor
+
+
+@numba.njit(cache=True, nogil=True)
+def project_kernel(
+    wob, rpm, aw, ar, wob_lo, wob_hi, rpm_lo, rpm_hi, floor_wob, floor_rpm, learned, margin
+):
+    """:meth:`OperatingWindow.project_pair` compiled: the box (``wob_lo``, ``wob_hi`` [N],
+    ``rpm_lo``, ``rpm_hi`` [rev/min]) and the floor's arguments as :func:`floor_kernel`'s;
+    the projected (WOB [N], RPM [rev/min])."""
+    # pragma: no cover - compiled; the same code runs uncompiled as project_kernel.py_func
+    lo_w, hi_w = wob_lo + aw, py_max(wob_hi - aw, wob_lo + aw)
+    lo_r, hi_r = rpm_lo + ar, py_max(rpm_hi - ar, rpm_lo + ar)
+    w = py_min(py_max(wob, lo_w), hi_w)
+    r = py_min(py_max(rpm, lo_r), hi_r)
+    need = floor_kernel(w + aw, rpm_lo, floor_wob, floor_rpm, learned, margin) + ar
+    if r >= need:
+        return w, r
+    if need <= hi_r:
+        return w, need
+    a, b = lo_w, w
+    if floor_kernel(a + aw, rpm_lo, floor_wob, floor_rpm, learned, margin) + ar > hi_r:
+        return lo_w, hi_r
+    for _ in range(40):
+        mid = 0.5 * (a + b)
+        if floor_kernel(mid + aw, rpm_lo, floor_wob, floor_rpm, learned, margin) + ar <= hi_r:
+            a = mid
+        else:
+            b = mid
+    return a, py_max(r, floor_kernel(a + aw, rpm_lo, floor_wob, floor_rpm, learned, margin) + ar)
+
+
 class OperatingWindow:
     """WOB x RPM search window at the current depth.
 
@@ -102,7 +185,9 @@ class OperatingWindow:
         # the predicted floor's grid as floats, for bisect (the index numpy's searchsorted gave)
         self._floor_wob: list[float] = []  # [N]
         self._floor_rpm: list[float] = []  # [rev/min]
+        self._floor_arrays = (np.empty(0), np.empty(0))  # the same, for the kernels
         self.learned: list[tuple[float, float]] = []
+        self._learned_array = (None, np.empty((0, 2)))  # (learned as a tuple, as an array)
         self.margin = 10.0  # [rev/min] above a learned stick-slip point
 
     # -- the parts ---------------------------------------------------------------------------
@@ -115,6 +200,7 @@ class OperatingWindow:
         """The model's RPM floor on a WOB grid (see :func:`predicted_rpm_floor`)."""
         self._floor_wob = np.asarray(wob, dtype=float).tolist()
         self._floor_rpm = np.asarray(floor, dtype=float).tolist()
+        self._floor_arrays = (np.array(self._floor_wob), np.array(self._floor_rpm))
 
     def learn(self, wob: float, rpm: float) -> None:
         """Stick-slip was found at (``wob`` [N], ``rpm`` [rev/min]): exclude its quadrant."""
@@ -125,6 +211,19 @@ class OperatingWindow:
         self.learned.clear()
         self._floor_wob = []
         self._floor_rpm = []
+        self._floor_arrays = (np.empty(0), np.empty(0))
+
+    def kernel_args(self) -> tuple:
+        """The window as :func:`project_kernel` takes it after the pair and the room: the box,
+        the predicted floor's grid and the learned points as arrays, and the margin."""
+        learned = tuple(self.learned)
+        if learned != self._learned_array[0]:  # learn() appends; a caller may edit the list
+            self._learned_array = (learned, np.array(learned, dtype=float).reshape(-1, 2))
+        fw, fr = self._floor_arrays
+        return (
+            self.wob_lo, self.wob_hi, self.rpm_lo, self.rpm_hi,
+            fw, fr, self._learned_array[1], float(self.margin),
+        )  # fmt: skip
 
     # -- the window --------------------------------------------------------------------------
     def rpm_floor(self, wob: float) -> float:

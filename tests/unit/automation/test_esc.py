@@ -130,3 +130,62 @@ def test_a_box_is_one_bound_per_input_or_one_for_all():
     esc.reset([100e3, 120.0])
     with pytest.raises(ValueError, match="lo needs 2 values, got 3"):
         esc.step(1.0, 1.0, [0.0, 0.0, 0.0], HI)
+
+
+def test_the_compiled_step_in_a_window_is_the_step_through_its_projection(rng):
+    # two seekers and two windows alike, one stepped through the window's projection in
+    # Python, the other by the compiled step: a moving box, a floor that is predicted
+    # again, learned points, and an objective with noise whose top moves
+    room = (8e3, 8.0)
+    # a fast seeker (five times the scenario's gain), so that it reaches the box's edges
+    seekers = [seeker(gain=3e-3), seeker(gain=3e-3)]
+    windows = [OperatingWindow(), OperatingWindow()]
+    for esc in seekers:
+        esc.reset([100e3, 120.0])
+    lo, hi = LO.copy(), HI.copy()
+    # the top inside the box, then beyond its upper and its lower corner: every clamp acts
+    tops = [concave((150e3, 150.0)), concave((260e3, 260.0)), concave((20e3, 40.0))]
+    raised = 0
+    for k in range(6000):
+        top = tops[(k // 1500) % 3]
+        if k % 500 == 0:  # the box and the predicted floor move
+            lo = LO + rng.uniform(0.0, [20e3, 20.0])
+            hi = HI - rng.uniform(0.0, [20e3, 20.0])
+            floor = np.sort(rng.uniform(60.0, 220.0, 7))
+            floor[-1] = np.inf if rng.random() < 0.5 else floor[-1]
+            if k % 1000 == 500:  # and every other time a floor under every speed
+                floor = np.full(7, 10.0)
+            # the window's box a little wider or narrower than the seeker's: the seeker's
+            # own clamps and the window's act in turn
+            w_lo = lo + rng.uniform(-15.0, 15.0, 2) * [1e3, 1.0]
+            w_hi = hi + rng.uniform(-15.0, 15.0, 2) * [1e3, 1.0]
+            for w in windows:
+                w.set_box(w_lo[0], w_hi[0], w_lo[1], w_hi[1])
+                w.set_predicted_floor(np.linspace(w_lo[0], w_hi[0], 7), floor)
+        if k % 1700 == 1299:
+            learned = (rng.uniform(lo[0], hi[0]), rng.uniform(lo[1], hi[1]))
+            for w in windows:
+                w.learn(*learned)
+        j = top(seekers[0].current, k) + rng.normal(0.0, 0.5)
+        w0 = windows[0]
+        py = seekers[0].step(j, 1.0, lo, hi, lambda u, w0=w0: w0.project_pair(u[0], u[1], *room))
+        compiled = seekers[1].step_in_window(j, 1.0, lo, hi, windows[1], room)
+        assert np.array_equal(py, compiled), k
+        for name in ("estimate", "xi", "gradient"):
+            assert np.array_equal(getattr(seekers[0], name), getattr(seekers[1], name)), k
+        assert seekers[0].t == seekers[1].t
+        est = seekers[1].estimate
+        raised += bool(est[1] == windows[1].rpm_floor(est[0] + room[0]) + room[1])
+    # the floor bit: at many steps the projection raised the RPM onto it
+    assert raised > 100
+
+
+def test_the_compiled_step_refuses_what_the_step_refuses():
+    esc = seeker()
+    esc.reset([100e3, 120.0])
+    window = OperatingWindow()
+    with pytest.raises(ValueError, match="objective must be finite"):
+        esc.step_in_window(float("inf"), 1.0, LO, HI, window, (8e3, 8.0))
+    one = ExtremumSeeker([0.2], [40.0], gain=2e-3)
+    with pytest.raises(ValueError, match="2 inputs, this one has 1"):
+        one.step_in_window(1.0, 1.0, 0.0, 5.0, window, (0.2, 0.0))

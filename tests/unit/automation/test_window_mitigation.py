@@ -7,6 +7,7 @@ import pytest
 
 from drillsim.automation import MitigationManager, OperatingWindow, predicted_rpm_floor
 from drillsim.automation.detection import StickSlipMonitor
+from drillsim.automation.window import floor_kernel, project_kernel
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 from drillsim.wells.default import default_well
 
@@ -65,6 +66,47 @@ def test_predicted_floor_is_the_whole_grids_floor():
         above = [j for j in range(rpm.size) if safe[i, j:].all()]
         assert floor[i] == (rpm[above[0]] if above else np.inf)
     assert np.isfinite(floor).any() and (floor > rpm[0]).any()  # a floor inside the grid
+
+
+def random_window(rng) -> OperatingWindow:
+    """A box, a predicted floor (some WOBs without a safe speed) and learned points."""
+    w = OperatingWindow()
+    lo_w, lo_r = rng.uniform(10e3, 80e3), rng.uniform(20.0, 80.0)
+    w.set_box(lo_w, lo_w + rng.uniform(1e3, 200e3), lo_r, lo_r + rng.uniform(1.0, 150.0))
+    if rng.random() < 0.8:
+        floor = np.sort(rng.uniform(w.rpm_lo - 20.0, w.rpm_hi + 40.0, 7))
+        floor[rng.random(7) < 0.15] = np.inf
+        w.set_predicted_floor(np.linspace(w.wob_lo, w.wob_hi, 7), floor)
+    for _ in range(rng.integers(0, 3)):
+        w.learn(rng.uniform(w.wob_lo, w.wob_hi), rng.uniform(w.rpm_lo, w.rpm_hi))
+    w.margin = rng.uniform(5.0, 15.0)
+    return w
+
+
+def test_compiled_floor_and_projection_are_the_methods_bit_for_bit(rng):
+    lowered = corner = 0
+    for _ in range(300):
+        w = random_window(rng)
+        box_lo, box_hi, rpm_lo, _, fw, fr, learned, margin = w.kernel_args()
+        for _ in range(10):
+            wob = rng.uniform(w.wob_lo - 20e3, w.wob_hi + 20e3)
+            if fw.size and rng.random() < 0.3:  # on a grid point: the bisection's ties
+                wob = float(rng.choice(fw))
+            rpm = rng.uniform(w.rpm_lo - 20.0, w.rpm_hi + 20.0)
+            aw, ar = rng.uniform(0.0, 10e3), rng.uniform(0.0, 10.0)
+            assert floor_kernel(wob, rpm_lo, fw, fr, learned, margin) == w.rpm_floor(wob)
+            want = w.project_pair(wob, rpm, aw, ar)
+            assert project_kernel(wob, rpm, aw, ar, *w.kernel_args()) == want
+            lowered += want[0] < min(max(wob, box_lo + aw), max(box_hi - aw, box_lo + aw))
+            corner += want == (box_lo + aw, max(w.rpm_hi - ar, rpm_lo + ar))
+    # the cases reach the branches that lower the WOB and the gentlest corner
+    assert lowered > 50 and corner > 20
+
+
+def test_the_kernels_see_learned_points_added_to_the_list():
+    w = window()
+    w.learned.append((100e3, 150.0))  # not through learn(): the list is public
+    assert floor_kernel(120e3, w.rpm_lo, *w.kernel_args()[4:]) == w.rpm_floor(120e3) == 160.0
 
 
 def test_protocol_steps_dwell_and_recovery():
