@@ -59,7 +59,8 @@ def _median(values) -> float:
     values, or the mean of the two middle ones ``(a + b) / 2`` (numpy's own arithmetic);
     NaN if any value is NaN, as numpy's."""
     s = sorted(values)
-    if not s or any(v != v for v in s):
+    # a NaN makes the sum NaN (checked one by one only then: so do an inf and a -inf)
+    if not s or (math.isnan(sum(s)) and any(v != v for v in s)):
         return math.nan
     h = len(s) // 2
     return s[h] if len(s) % 2 else (s[h - 1] + s[h]) / 2.0

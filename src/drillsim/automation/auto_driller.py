@@ -537,14 +537,8 @@ class AutoDriller:
         """The optimiser's WOB and RPM (or the roadmap's pair without it), and its objective."""
         wob_lo, wob_hi, rpm_lo, rpm_hi = box
         wob_hi_road = road.wob_max if road.wob_max is not None else math.inf
-        aw, ar = self._esc_room
         lo = (wob_lo, rpm_lo)
         hi = (wob_hi, rpm_hi)
-        project_pair = self.window.project_pair
-
-        def project(u):
-            return project_pair(u[0], u[1], aw, ar)
-
         if self.external is not None:
             # an outside policy's pair (command()), held inside the driller's window; the
             # rate limits, the hard WOB limit and block control still act below it
@@ -566,15 +560,16 @@ class AutoDriller:
             if not self._esc_running:
                 self.esc.resync(objective)
                 self._esc_running = True
-            # the seeker's step through the window's projection, compiled (the same numbers as
-            # esc.step(objective, dt, lo, hi, project))
+            # the seeker's step through the window's projection, compiled: the same numbers
+            # as esc.step(objective, dt, lo, hi, project) with project(u) the window's
+            # project_pair(u[0], u[1], *self._esc_room)
             u = self.esc.step_in_window(objective, dt, lo, hi, self.window, self._esc_room)
             self._track_best(objective)
         else:
             self._esc_running = False
             if self.optimise:
-                self.esc.constrain(lo, hi, project)
-                u = self.esc.estimate.copy()
+                self.esc.constrain_in_window(lo, hi, self.window, self._esc_room)
+                u = self.esc.estimate
             else:
                 # the roadmap's pair within the driller's limits (and what mitigation has
                 # learned), not the window: the protocols are what protects it

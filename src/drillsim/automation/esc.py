@@ -316,6 +316,19 @@ class ExtremumSeeker:
             return [float(x) for x in project(out)]
         return out
 
+    def constrain_in_window(self, lo, hi, window, room) -> None:
+        """:meth:`constrain` with ``project`` the window's projection keeping ``room``, the
+        projection compiled (:func:`~drillsim.automation.window.project_kernel`): the same
+        numbers (see :meth:`step_in_window`)."""
+        if self._n != 2:
+            raise ValueError(
+                f"constrain_in_window takes a seeker of 2 inputs, this one has {self._n}"
+            )
+        e0, e1 = self._project(self._est, self._bounds("lo", lo), self._bounds("hi", hi), None)
+        self._est = list(
+            project_kernel(e0, e1, float(room[0]), float(room[1]), *window.kernel_args())
+        )
+
     def constrain(self, lo, hi, project=None) -> None:
         """Project the estimate into a new window without stepping (the window moved)."""
         self._est = self._project(

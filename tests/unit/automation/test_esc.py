@@ -168,15 +168,23 @@ def test_the_compiled_step_in_a_window_is_the_step_through_its_projection(rng):
                 w.learn(*learned)
         j = top(seekers[0].current, k) + rng.normal(0.0, 0.5)
         w0 = windows[0]
-        py = seekers[0].step(j, 1.0, lo, hi, lambda u, w0=w0: w0.project_pair(u[0], u[1], *room))
-        compiled = seekers[1].step_in_window(j, 1.0, lo, hi, windows[1], room)
-        assert np.array_equal(py, compiled), k
+
+        def project(u, w0=w0):
+            return w0.project_pair(u[0], u[1], *room)
+
+        if k % 7 == 3:  # the optimiser paused: the estimate is held in the window
+            seekers[0].constrain(lo, hi, project)
+            seekers[1].constrain_in_window(lo, hi, windows[1], room)
+        else:
+            py = seekers[0].step(j, 1.0, lo, hi, project)
+            compiled = seekers[1].step_in_window(j, 1.0, lo, hi, windows[1], room)
+            assert np.array_equal(py, compiled), k
         for name in ("estimate", "xi", "gradient"):
             assert np.array_equal(getattr(seekers[0], name), getattr(seekers[1], name)), k
         assert seekers[0].t == seekers[1].t
         est = seekers[1].estimate
         raised += bool(est[1] == windows[1].rpm_floor(est[0] + room[0]) + room[1])
-    # the floor bit: at many steps the projection raised the RPM onto it
+    # the floor binds: at many steps the projection raised the RPM onto it
     assert raised > 100
 
 
@@ -189,3 +197,5 @@ def test_the_compiled_step_refuses_what_the_step_refuses():
     one = ExtremumSeeker([0.2], [40.0], gain=2e-3)
     with pytest.raises(ValueError, match="2 inputs, this one has 1"):
         one.step_in_window(1.0, 1.0, 0.0, 5.0, window, (0.2, 0.0))
+    with pytest.raises(ValueError, match="2 inputs, this one has 1"):
+        one.constrain_in_window(0.0, 5.0, window, (0.2, 0.0))
