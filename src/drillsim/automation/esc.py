@@ -215,18 +215,10 @@ class ExtremumSeeker:
         project : callable, optional
             ``project(u) -> u`` onto a non-box feasible set inside the box.
         """
-        j = float(objective)
-        if not math.isfinite(j):
-            raise ValueError(f"objective must be finite, got {objective!r}")
         # one control period on floats, input by input: a handful of inputs, where array
         # arithmetic would spend its time building arrays of two values; every operation is
         # the IEEE operation the array form applies elementwise, in the same order
-        lo = self._bounds("lo", lo)
-        hi = self._bounds("hi", hi)
-        if self._eta is None:
-            self._eta = j
-        if self._jref is None:
-            self._jref = max(abs(j), 1e-12)
+        j, lo, hi = self._begin(objective, lo, hi)
         self._eta += min(self.omega_h * dt, 1.0) * (j - self._eta)
         # J_ref: |J| low-passed over 600 s, slower than every perturbation period it scales
         self._jref += min(dt / 600.0, 1.0) * (max(abs(j), 1e-12) - self._jref)
@@ -272,15 +264,7 @@ class ExtremumSeeker:
         """
         if self._n != 2:
             raise ValueError(f"step_in_window takes a seeker of 2 inputs, this one has {self._n}")
-        j = float(objective)
-        if not math.isfinite(j):
-            raise ValueError(f"objective must be finite, got {objective!r}")
-        lo = self._bounds("lo", lo)
-        hi = self._bounds("hi", hi)
-        if self._eta is None:
-            self._eta = j
-        if self._jref is None:
-            self._jref = max(abs(j), 1e-12)
+        j, lo, hi = self._begin(objective, lo, hi)
         (x0, x1), (e0, e1) = self._xi, self._est
         eta, jref, t, x0, x1, g0, g1, e0, e1, u0, u1 = seek_kernel(
             j, float(dt), lo[0], lo[1], hi[0], hi[1], float(self._eta), float(self._jref),
@@ -292,6 +276,20 @@ class ExtremumSeeker:
         self._xi, self._grad, self._est = [x0, x1], [g0, g1], [e0, e1]
         self.objective = j
         return np.array([u0, u1])
+
+    def _begin(self, objective, lo, hi) -> tuple[float, list, list]:
+        """A step's objective checked, its box as floats, and the filters started at the
+        first objective: ``(J, lo, hi)``."""
+        j = float(objective)
+        if not math.isfinite(j):
+            raise ValueError(f"objective must be finite, got {objective!r}")
+        lo = self._bounds("lo", lo)
+        hi = self._bounds("hi", hi)
+        if self._eta is None:
+            self._eta = j
+        if self._jref is None:
+            self._jref = max(abs(j), 1e-12)
+        return j, lo, hi
 
     def _bounds(self, name: str, values) -> list:
         """A bound of the box as one float per input (a single value holds for all)."""
