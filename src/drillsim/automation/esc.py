@@ -45,8 +45,9 @@ def seek_kernel(j, dt, lo0, lo1, hi0, hi1, eta, jref, t, x0, x1, e0, e1, inputs,
     compiled, the same operations in the same order: the objective ``j``, the period ``dt``
     [s], the box, the state (``eta``, ``jref``, ``t`` [s], the filters ``x0``, ``x1``, the
     estimate ``e0``, ``e1``), the inputs' (omega [rad/s], phase [rad], amplitude) as the
-    rows of ``inputs``, the filters' constants, the window's room (``aw`` [N], ``ar``
-    [rev/min]) and :meth:`OperatingWindow.kernel_args`. Returns the new state, the slopes
+    rows of ``inputs``, the filters' cut-offs ``omega_h``, ``omega_l`` [rad/s] and the
+    ``gain`` [1/s], the window's room (``aw`` [N], ``ar`` [rev/min]) and
+    :meth:`OperatingWindow.kernel_args`. Returns the new state, the slopes
     and the inputs to apply: ``(eta, jref, t, x0, x1, g0, g1, e0, e1, u0, u1)``."""
     # pragma: no cover - compiled; the same code runs uncompiled as seek_kernel.py_func
     om0, ph0, a0 = inputs[0, 0], inputs[0, 1], inputs[0, 2]
@@ -259,8 +260,9 @@ class ExtremumSeeker:
         objective, dt, lo, hi
             As :meth:`step`.
         window : OperatingWindow
+            Its box, predicted floor and learned points, read as they are now.
         room : tuple of float
-            [N, rev/min].
+            The perturbation's room the window keeps from its edges [N, rev/min].
         """
         if self._n != 2:
             raise ValueError(f"step_in_window takes a seeker of 2 inputs, this one has {self._n}")

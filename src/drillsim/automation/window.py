@@ -214,8 +214,10 @@ class OperatingWindow:
         self._floor_arrays = (np.empty(0), np.empty(0))
 
     def kernel_args(self) -> tuple:
-        """The window as :func:`project_kernel` takes it after the pair and the room: the box,
-        the predicted floor's grid and the learned points as arrays, and the margin."""
+        """The window as :func:`project_kernel` takes it after the pair and the room: the box
+        (``wob_lo``, ``wob_hi`` [N], ``rpm_lo``, ``rpm_hi`` [rev/min]), the predicted floor's
+        grid as arrays (WOB [N], RPM [rev/min]), the learned points as rows (WOB [N], RPM
+        [rev/min]) and the margin [rev/min]."""
         learned = tuple(self.learned)
         if learned != self._learned_array[0]:  # learn() appends; a caller may edit the list
             self._learned_array = (learned, np.array(learned, dtype=float).reshape(-1, 2))
