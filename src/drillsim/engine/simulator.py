@@ -49,7 +49,7 @@ from drillsim.dynamics.laws import ConstantSpeed, SoftTorque
 from drillsim.dynamics.string_model import MUD_DAMPING, TorsionalModel
 from drillsim.engine.hole import Hole
 from drillsim.engine.rig_crew import RigCrew
-from drillsim.engine.sensors import Sensor, draw_noise
+from drillsim.engine.sensors import Sensor, SensorGroup, draw_noise
 from drillsim.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.formation import formation_at
 from drillsim.hydraulics import CirculatingSystem
@@ -153,14 +153,15 @@ class HoleModels:
 def _channels_read(rotating: bool, flowing: bool, pumps_on: bool) -> tuple[str, ...]:
     """The sensors a step reads, in the order it reads them: every reading with the top
     drive turning, the flow channels with flow, the standpipe and the MWD with the pumps on
-    (the MWD's pulses need them)."""
+    (the MWD's pulses need them: its inclination, azimuth, toolface and bit speed, one
+    :class:`~drillsim.engine.sensors.SensorGroup`)."""
     return (
         "hookload",
         *(("torque", "rpm") if rotating else ()),
         *(("spp",) if pumps_on else ()),
         *(("flow_in", "flow_out") if flowing else ()),
         "block",
-        *(("mwd_inc", "mwd_azi", "mwd_tf", "mwd_rpm") if pumps_on else ()),
+        *(("mwd",) if pumps_on else ()),
     )
 
 
@@ -244,10 +245,8 @@ class Simulator:
             "flow_in": sensor(s.flow),
             "flow_out": sensor(s.flow),
             "block": sensor(s.block_position),
-            "mwd_inc": Sensor(s.inc_noise, 0.0, s.mwd_delay, self.rng),
-            "mwd_azi": Sensor(s.azi_noise, 0.0, s.mwd_delay, self.rng),
-            "mwd_tf": Sensor(2.0, 0.0, s.mwd_delay, self.rng),
-            "mwd_rpm": Sensor(1.0, 0.0, s.mwd_delay, self.rng),
+            # inclination [deg], azimuth [deg], toolface [deg], bit speed [rev/min]
+            "mwd": SensorGroup((s.inc_noise, s.azi_noise, 2.0, 1.0), (0.0,) * 4, s.mwd_delay),
         }
         plan_md = self.plan.survey.md
         md = np.append(plan_md[plan_md < self.start_md], self.start_md)
@@ -787,13 +786,12 @@ class Simulator:
         key = (rpm > 0, flow > 0, pumps_on)
         n = self._noise_draws.get(key)
         if n is None:
-            n = self._noise_draws[key] = sum(s[c].noise > 0.0 for c in _channels_read(*key))
+            n = self._noise_draws[key] = sum(s[c].noisy for c in _channels_read(*key))
         draws = draw_noise(self.rng, n)
         hookload = s["hookload"].read(t, hook_ind, draws)
         wob_surface = max(st.rotating_weight - hook_true, 0.0)
         spp_true = st.circulation.standpipe_pressure if flow > 0 else 0.0
         mwd_depth = max(self.hole_depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
-        inc_s, azi_s = self.hole.inc_azi_at(mwd_depth)
         surface_torque = st.surface_torque
         # the channels in _channels_read's order
         meas = Measurements(
@@ -808,22 +806,28 @@ class Simulator:
             flow_in=max(s["flow_in"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             flow_out=max(s["flow_out"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             block_position=s["block"].read(t, self._block_position(), draws),
+            # the MWD's four channels (read last), set below with the pumps on
             bit_depth=self.bit_depth,
             hole_depth=self.hole_depth,
             rop=self.rop,
             wob=wob_surface,
             mwd_depth=mwd_depth,
-            mwd_inc=s["mwd_inc"].read(t, inc_s, draws) if pumps_on else math.nan,
-            mwd_azi=s["mwd_azi"].read(t, azi_s, draws) % 360.0 if pumps_on else math.nan,
-            mwd_toolface=(
-                s["mwd_tf"].read(t, self.toolface, draws) % 360.0 if pumps_on else math.nan
-            ),
-            mwd_bit_rpm=(
-                max(s["mwd_rpm"].read(t, st.bit_rpm, draws), 0.0) if pumps_on else math.nan
-            ),
+            mwd_inc=math.nan,
+            mwd_azi=math.nan,
+            mwd_toolface=math.nan,
+            mwd_bit_rpm=math.nan,
             surveys=self.crew.due_surveys(t),
             clipped=tuple(st.clipped),
         )
+        if pumps_on:
+            inc_s, azi_s = self.hole.inc_azi_at(mwd_depth)
+            inc_r, azi_r, tf_r, rpm_r = s["mwd"].read(
+                t, (inc_s, azi_s, self.toolface, st.bit_rpm), draws
+            )
+            meas.mwd_inc = inc_r
+            meas.mwd_azi = azi_r % 360.0
+            meas.mwd_toolface = tf_r % 360.0
+            meas.mwd_bit_rpm = max(rpm_r, 0.0)
         if next(draws, None) is not None:  # a channel list out of step with the readings
             raise RuntimeError("the step drew more sensor noise than its readings took")
         inc, azi = self.hole.inc_azi

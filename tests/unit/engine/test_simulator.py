@@ -13,7 +13,7 @@ from drillsim.engine import (
     TopDrive,
     stopping_distance,
 )
-from drillsim.engine.sensors import Sensor, draw_noise
+from drillsim.engine.sensors import Sensor, SensorGroup, draw_noise
 from drillsim.interface import RigState
 
 
@@ -98,6 +98,27 @@ def test_readings_from_the_steps_draws_are_the_readings_drawn_one_by_one():
         b = [s.read(float(t), x, draws) for s, x in zip(at_once, truths, strict=True)]
         assert a == b and next(draws, None) is None
     assert rng_a.random() == rng_b.random()  # both generators left at the same state
+
+
+@pytest.mark.parametrize("delay", [0.0, 2.5, 20.0])
+def test_a_group_reads_as_its_channels_would_each_through_a_delay_of_their_own(delay):
+    # the MWD's channels share one delay line; each reading (delayed truth, noise in the
+    # channels' order, bias) is the number a sensor of its own gives, on uneven steps too
+    noise, bias = (0.1, 0.0, 2.0, 1.0), (0.0, -0.5, 0.25, 3.0)
+    rng_a, rng_b = np.random.default_rng(5), np.random.default_rng(5)
+    alone = [Sensor(n, b, delay, rng_a) for n, b in zip(noise, bias, strict=True)]
+    group = SensorGroup(noise, bias, delay)
+    assert group.noisy == sum(s.noisy for s in alone) == 3
+    t = 0.0
+    for i in range(200):
+        t += 0.5 + (i % 3) * 0.75
+        truths = (0.1 * i, 360.0 - i, math.sin(i), 100.0 + i * i)
+        draws_a = draw_noise(rng_a, group.noisy)
+        a = [s.read(t, x, draws_a) for s, x in zip(alone, truths, strict=True)]
+        draws_b = draw_noise(rng_b, group.noisy)
+        assert group.read(t, truths, draws_b) == a
+        assert next(draws_b, None) is None
+    assert a[0] != truths[0]  # the readings were delayed or noisy: the check had work to do
 
 
 def test_same_seed_same_run():
