@@ -30,6 +30,7 @@ import numpy as np
 
 from drillsim._validate import as_array, as_scalar
 from drillsim.dynamics.laws import RPM, ConstantSpeed, StribeckFriction
+from drillsim.dynamics.torsional import bit_speed, checked_chain
 
 __all__ = [
     "SSSMap",
@@ -84,6 +85,10 @@ STALLED_SHARE = 0.5
 #: Bounded: cleared when full (8,192 points of about 1 kB each).
 _SEVERITIES: dict = {}
 _SEVERITIES_SIZE = 8192
+#: The chains those points ran on, checked (:func:`drillsim.dynamics.torsional.checked_chain`),
+#: by the bytes of their arrays: a depth's chain serves tens of points.
+_CHAINS: dict = {}
+_CHAINS_SIZE = 256
 
 
 def _point_key(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque):
@@ -157,10 +162,27 @@ def point_severity(
         sev = _SEVERITIES.get(key)
         if sev is not None:
             return sev
-    extra = {} if contact_torque is None else {"contact_torque": contact_torque}
-    res = model.simulate(surface, bit_law, duration, sample_dt=sample_dt, **extra)
-    sev = stick_slip_severity(res.bit_rpm, rpm, settle)
-    settled = res.bit_rpm[int(settle * res.bit_rpm.size) :]
+    if key is not None and 0.0 <= settle < 1.0 and sample_dt is not None and rpm > 0.0:
+        # the chain checked once per process, the scalars here: the same numbers as below
+        chain = _CHAINS.get(key[:5])
+        if chain is None:
+            contact = model.contact_torque if contact_torque is None else contact_torque
+            chain = checked_chain(
+                model.inertia,
+                model.stiffness,
+                model.damping,
+                model.structural_damping,
+                0.0 if contact is None else contact,
+            )
+            if len(_CHAINS) >= _CHAINS_SIZE:
+                _CHAINS.clear()
+            _CHAINS[key[:5]] = chain
+        bit_rpm = bit_speed(chain, surface, bit_law, duration, sample_dt)
+    else:
+        extra = {} if contact_torque is None else {"contact_torque": contact_torque}
+        bit_rpm = model.simulate(surface, bit_law, duration, sample_dt=sample_dt, **extra).bit_rpm
+    sev = stick_slip_severity(bit_rpm, rpm, settle)
+    settled = bit_rpm[int(settle * bit_rpm.size) :]
     if float(np.mean(settled)) < STALLED_SHARE * rpm:
         sev = max(sev, 1.0)
     if key is not None:

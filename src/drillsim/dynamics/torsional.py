@@ -45,7 +45,14 @@ from scipy import linalg
 from drillsim._validate import as_array, as_scalar
 from drillsim.dynamics.laws import RPM
 
-__all__ = ["TorsionalResult", "natural_frequencies", "simulate_torsional", "stable_time_step"]
+__all__ = [
+    "TorsionalResult",
+    "bit_speed",
+    "checked_chain",
+    "natural_frequencies",
+    "simulate_torsional",
+    "stable_time_step",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -365,6 +372,11 @@ def stable_time_step(inertia, stiffness, damping=0.0, *, bit=None) -> float:
     velocity-weakening bit does: ``dt <= J_bit / (2 |dT/dw|)``.
     """
     J, k, _c = _check_chain(inertia, stiffness, damping)
+    return _step_bound(J, k, bit)
+
+
+def _step_bound(J, k, bit) -> float:
+    """:func:`stable_time_step` of a checked chain [s]."""
     dt = _elastic_step(J.tobytes(), k.tobytes())
     if bit is not None and hasattr(bit, "decay_rpm"):
         slope = (bit.static_torque - bit.kinetic_torque) / (bit.decay_rpm * RPM)
@@ -434,31 +446,15 @@ def simulate_torsional(
     >>> bool(r.bit_rpm.min() == 0.0), bool(r.bit_rpm.max() > 2 * 60)
     (True, True)
     """
-    J, k, c = _check_chain(inertia, stiffness, damping)
+    chain = checked_chain(
+        inertia, stiffness, damping, structural_damping, contact_torque, contact_speed_rpm
+    )
+    J, k, c, cs, m, eps = chain
     n = J.size
     duration = as_scalar("duration", duration, lo=0.0, lo_open=True, hi=1e5, unit="s")
-    cs = np.broadcast_to(
-        as_array("structural_damping", structural_damping, lo=0.0, unit="N.m.s/rad", ndim=None),
-        J.shape,
-    ).astype(float)
-    m = np.broadcast_to(
-        as_array("contact_torque", contact_torque, lo=0.0, unit="N.m", ndim=None), J.shape
-    ).astype(float)
-    eps = (
-        as_scalar("contact_speed_rpm", contact_speed_rpm, lo=0.0, lo_open=True, unit="rev/min")
-        * RPM
-    )
-    if not hasattr(surface, "kernel_params") or not hasattr(bit, "kernel_params"):
-        raise ValueError(
-            "surface must be a surface boundary (ConstantSpeed, PISpeedControl, "
-            "SoftTorque, FreeEnd) and bit a friction law (CoulombFriction, "
-            "StribeckFriction)"
-        )
-    sp = surface.kernel_params()
-    if np.isinf(k[0]) and sp[0] == 3.0:
-        raise ValueError("a rigid spring 0 (inf) needs a top drive, not FreeEnd")
+    sp = _surface_params(k, surface, bit)
     if dt is None:
-        dt = stable_time_step(J, k, c, bit=bit)
+        dt = _step_bound(J, k, bit)
     dt = as_scalar("dt", dt, lo=0.0, lo_open=True, hi=1.0, unit="s")
     n_steps = max(1, math.ceil(duration / dt))
     every = 1 if sample_dt is None else max(1, round(sample_dt / dt))
@@ -478,3 +474,81 @@ def simulate_torsional(
         J, k, c, cs, m, eps, sp, bit.kernel_params(), dt, n_steps, every, th0, w0
     )
     return TorsionalResult(t, wb / RPM, tq, w / RPM, th, wtd / RPM, float(stuck), dt)
+
+
+def checked_chain(
+    inertia,
+    stiffness,
+    damping,
+    structural_damping=0.0,
+    contact_torque=0.0,
+    contact_speed_rpm=1.0,
+) -> tuple:
+    """The chain's arguments of :func:`simulate_torsional`, checked and as the kernel takes
+    them: ``(inertia, stiffness, damping, structural_damping, contact_torque, contact_speed)``
+    as float arrays of one value per node or spring ([kg.m^2], [N.m/rad], [N.m.s/rad],
+    [N.m.s/rad], [N.m]) and the smoothing speed [rad/s].
+
+    For :func:`bit_speed`, which runs one checked chain many times (the severity points of a
+    depth); the parameters and their ranges are :func:`simulate_torsional`'s.
+    """
+    J, k, c = _check_chain(inertia, stiffness, damping)
+    cs = np.broadcast_to(
+        as_array("structural_damping", structural_damping, lo=0.0, unit="N.m.s/rad", ndim=None),
+        J.shape,
+    ).astype(float)
+    m = np.broadcast_to(
+        as_array("contact_torque", contact_torque, lo=0.0, unit="N.m", ndim=None), J.shape
+    ).astype(float)
+    eps = (
+        as_scalar("contact_speed_rpm", contact_speed_rpm, lo=0.0, lo_open=True, unit="rev/min")
+        * RPM
+    )
+    return J, k, c, cs, m, eps
+
+
+def _surface_params(k, surface, bit) -> tuple:
+    """The surface boundary's kernel constants, once its laws are known to be laws."""
+    if not hasattr(surface, "kernel_params") or not hasattr(bit, "kernel_params"):
+        raise ValueError(
+            "surface must be a surface boundary (ConstantSpeed, PISpeedControl, "
+            "SoftTorque, FreeEnd) and bit a friction law (CoulombFriction, "
+            "StribeckFriction)"
+        )
+    sp = surface.kernel_params()
+    if np.isinf(k[0]) and sp[0] == 3.0:
+        raise ValueError("a rigid spring 0 (inf) needs a top drive, not FreeEnd")
+    return sp
+
+
+def bit_speed(chain: tuple, surface, bit, duration: float, sample_dt: float) -> np.ndarray:
+    """The bit speed of :func:`simulate_torsional` from rest on a :func:`checked_chain`, with
+    the step it chooses [rev/min], sampled every ``sample_dt`` [s] for ``duration`` [s].
+
+    The same numbers as ``simulate_torsional(...).bit_rpm`` (tested), without checking the
+    chain again or converting the other outputs: the severity points' path.
+    """
+    J, k, c, cs, m, eps = chain
+    if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
+        raise ValueError(
+            f"duration must be in (0, 1e5] s and sample_dt > 0 s, got {duration!r}, {sample_dt!r}"
+        )
+    sp = _surface_params(k, surface, bit)
+    dt = as_scalar("dt", _step_bound(J, k, bit), lo=0.0, lo_open=True, hi=1.0, unit="s")
+    n = J.size
+    wb = simulate_kernel(
+        J,
+        k,
+        c,
+        cs,
+        m,
+        eps,
+        sp,
+        bit.kernel_params(),
+        dt,
+        max(1, math.ceil(duration / dt)),
+        max(1, round(sample_dt / dt)),
+        np.zeros(n),
+        np.zeros(n),
+    )[1]
+    return wb / RPM

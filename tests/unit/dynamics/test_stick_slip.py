@@ -88,39 +88,78 @@ def test_the_threaded_grid_is_the_serial_points_exactly():
     assert grid.max() > grid.min()  # a grid that spans smooth and stick-slip points
 
 
-def test_a_point_asked_again_is_the_point_simulated_before():
+def test_a_point_asked_again_is_the_point_simulated_before(monkeypatch):
     # once per process: the same chain, laws and speed give the severity simulated the first
     # time, without simulating again; a chain or a law that differs in any value is its own
+    import drillsim.dynamics.torsional as torsional
+
     w, model = well_model()
     law = BitRockFriction(140e3, w.bit_diameter, 1.0, 0.6, 30.0)
     calls = []
+    kernel = torsional.simulate_kernel
 
-    class Counting(type(model)):
-        def simulate(self, *args, **kwargs):
-            calls.append(1)
-            return super().simulate(*args, **kwargs)
+    def counting(*args):  # every simulation runs the integrator's kernel once
+        calls.append(1)
+        return kernel(*args)
 
-    def chain(stiffness, kind=Counting):
-        return kind(model.inertia, stiffness, model.damping, model.structural_damping, model.depth)
+    monkeypatch.setattr(torsional, "simulate_kernel", counting)
 
-    def by_definition(stiffness, bit):  # simulated here, not counted
-        return simulated_severity(chain(stiffness, type(model)), bit, 70.0)
+    def chain(stiffness):
+        return type(model)(
+            model.inertia, stiffness, model.damping, model.structural_damping, model.depth
+        )
+
+    def point(stiffness, bit):
+        """point_severity, and how many simulations it ran."""
+        n = len(calls)
+        sev = point_severity(chain(stiffness), ConstantSpeed(70.0), bit, 70.0)
+        return sev, len(calls) - n
+
+    def by_definition(stiffness, bit):
+        return simulated_severity(chain(stiffness), bit, 70.0)
 
     stiff = model.stiffness * 1.000123  # a chain no other test asks for
-    first = point_severity(chain(stiff), ConstantSpeed(70.0), law, 70.0)
-    assert first == by_definition(stiff, law)
-    n = len(calls)
-    assert point_severity(chain(stiff.copy()), ConstantSpeed(70.0), law, 70.0) == first
-    assert len(calls) == n  # not simulated again
+    first, ran = point(stiff, law)
+    assert (first, ran) == (by_definition(stiff, law), 1)
+    assert point(stiff.copy(), law) == (first, 0)  # not simulated again
     soft = stiff * 0.5  # another chain: simulated, its own severity
-    other = point_severity(chain(soft), ConstantSpeed(70.0), law, 70.0)
-    assert len(calls) == n + 1
-    assert other == by_definition(soft, law)
+    assert point(soft, law) == (by_definition(soft, law), 1)
     harder = BitRockFriction(140e3, w.bit_diameter, 1.3, 0.6, 30.0)  # another law
-    assert point_severity(chain(stiff), ConstantSpeed(70.0), harder, 70.0) == by_definition(
-        stiff, harder
+    assert point(stiff, harder) == (by_definition(stiff, harder), 1)
+
+
+def test_points_on_one_chain_are_the_chains_own_simulations():
+    # the points of a depth share one checked chain; each is still the severity its own
+    # simulate_torsional gives: a contact torque given per call, a compliant top drive under
+    # soft torque (the case of test_soft_torque_mitigates_stick_slip)
+    w, model = well_model()
+    pipe = w.string.components[-1]
+    z = pipe.polar_moment * np.sqrt(pipe.material.shear_modulus * pipe.material.density)
+    compliant = type(model)(
+        np.concatenate([[model.inertia[0] + 1.0], model.inertia[1:]]),
+        np.concatenate([[5e5], model.stiffness[1:]]),
+        model.damping,
+        model.structural_damping,
+        model.depth,
     )
-    assert len(calls) == n + 2
+    contact = np.linspace(0.0, 400.0, model.n_nodes)
+    law = BitRockFriction(200e3, w.bit_diameter, 1.0, 0.6, 30.0)
+    cases = [
+        (model, ConstantSpeed(60.0), {}),
+        (model, ConstantSpeed(60.0), {"contact_torque": contact}),  # the same chain's bytes
+        (compliant, PISpeedControl(80.0, 5e4, 5e4, 200.0, 6e4), {}),
+        (compliant, SoftTorque(80.0, 5e4, 5e4, 200.0, 6e4, z), {}),
+    ]
+    got = []
+    for chain, surface, extra in cases:
+        rpm = surface.rpm
+        res = chain.simulate(surface, law, 30.0, sample_dt=0.05, **extra)
+        sev = stick_slip_severity(res.bit_rpm, rpm, 0.5)
+        if res.bit_rpm[res.bit_rpm.size // 2 :].mean() < 0.5 * rpm:
+            sev = max(sev, 1.0)
+        got.append(point_severity(chain, surface, law, rpm, **extra))
+        assert got[-1] == sev
+    assert len(set(got)) == len(got)  # four points that differ: each case was its own
 
 
 def test_soft_torque_mitigates_stick_slip():
