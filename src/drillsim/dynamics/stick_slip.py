@@ -30,7 +30,7 @@ import numpy as np
 
 from drillsim._validate import as_array, as_scalar
 from drillsim.dynamics.laws import RPM, ConstantSpeed, StribeckFriction
-from drillsim.dynamics.torsional import bit_speed, checked_chain
+from drillsim.dynamics.torsional import bit_speed, bit_speed_lanes, checked_chain, lanes_apply
 
 __all__ = [
     "SSSMap",
@@ -154,42 +154,73 @@ def point_severity(
     contact_torque : float or array_like, optional
         Along-string contact torque per node [N.m]; the model's own if None.
     """
-    try:
-        key = _point_key(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque)
-    except (AttributeError, TypeError, ValueError):
-        key = None  # not a chain and laws the key can read: simulate, and let it say why
+    key = _key_or_none(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque)
     if key is not None:
         sev = _SEVERITIES.get(key)
         if sev is not None:
             return sev
-    if key is not None and 0.0 <= settle < 1.0 and sample_dt is not None and rpm > 0.0:
+    if key is not None and _fast_scalars(settle, sample_dt, (rpm,)):
         # the chain checked once per process, the scalars here: the same numbers as below
-        chain = _CHAINS.get(key[:5])
-        if chain is None:
-            contact = model.contact_torque if contact_torque is None else contact_torque
-            chain = checked_chain(
-                model.inertia,
-                model.stiffness,
-                model.damping,
-                model.structural_damping,
-                0.0 if contact is None else contact,
-            )
-            if len(_CHAINS) >= _CHAINS_SIZE:
-                _CHAINS.clear()
-            _CHAINS[key[:5]] = chain
+        chain = _checked(model, key, contact_torque)
         bit_rpm = bit_speed(chain, surface, bit_law, duration, sample_dt)
     else:
         extra = {} if contact_torque is None else {"contact_torque": contact_torque}
         bit_rpm = model.simulate(surface, bit_law, duration, sample_dt=sample_dt, **extra).bit_rpm
+    sev = _severity_of(bit_rpm, rpm, settle)
+    _remember(key, sev)
+    return sev
+
+
+def _key_or_none(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque):
+    """The point's key, or None for a chain or laws the key cannot read (simulated as given,
+    to say why)."""
+    try:
+        return _point_key(model, surface, bit_law, rpm, duration, sample_dt, settle, contact_torque)
+    except (AttributeError, TypeError, ValueError):
+        return None
+
+
+def _fast_scalars(settle, sample_dt, rpms) -> bool:
+    """The scalars in range: the checked chain's path may run (else the checks say why)."""
+    return (
+        0.0 <= settle < 1.0
+        and sample_dt is not None
+        and all(r > 0.0 and math.isfinite(r) for r in rpms)
+    )
+
+
+def _checked(model, key, contact_torque) -> tuple:
+    """The point's chain, checked once per process (:data:`_CHAINS`)."""
+    chain = _CHAINS.get(key[:5])
+    if chain is None:
+        contact = model.contact_torque if contact_torque is None else contact_torque
+        chain = checked_chain(
+            model.inertia,
+            model.stiffness,
+            model.damping,
+            model.structural_damping,
+            0.0 if contact is None else contact,
+        )
+        if len(_CHAINS) >= _CHAINS_SIZE:
+            _CHAINS.clear()
+        _CHAINS[key[:5]] = chain
+    return chain
+
+
+def _severity_of(bit_rpm, rpm, settle) -> float:
+    """:func:`point_severity`'s severity of a simulated bit speed [-]."""
     sev = stick_slip_severity(bit_rpm, rpm, settle)
     settled = bit_rpm[int(settle * bit_rpm.size) :]
     if float(np.mean(settled)) < STALLED_SHARE * rpm:
         sev = max(sev, 1.0)
+    return sev
+
+
+def _remember(key, sev) -> None:
     if key is not None:
         if len(_SEVERITIES) >= _SEVERITIES_SIZE:
             _SEVERITIES.clear()
         _SEVERITIES[key] = sev
-    return sev
 
 
 def stick_slip_spectral_energy(
@@ -371,7 +402,11 @@ def severity_grid(
     """:func:`point_severity` of every (bit law, surface speed) pair, in parallel [-].
 
     The points are independent runs of the compiled integrator, which releases the GIL, so
-    they run in threads; each is computed exactly as a serial call would compute it.
+    they run in threads; each is computed exactly as a serial call would compute it. On a
+    rigidly driven chain without contact friction (the stick-slip window's) the points that
+    share a step run side by side in one call per thread
+    (:func:`drillsim.dynamics.torsional.bit_speed_lanes`), about twice as fast a point; a
+    point already simulated in this process is not simulated again.
 
     Parameters
     ----------
@@ -394,12 +429,64 @@ def severity_grid(
         Severity, shape ``(len(laws), len(rpm))`` [-].
     """
     r = np.asarray(rpm, dtype=float)
+    threads = workers or os.cpu_count() or 1
+    sev = np.empty((len(laws), r.size))
+    jobs = [(i, j) for i in range(len(laws)) for j in range(r.size)]
+    surfaces = {j: ConstantSpeed(float(r[j])) for j in range(r.size)}
+    keys = {
+        (i, j): _key_or_none(
+            model,
+            surfaces[j],
+            laws[i],
+            float(r[j]),
+            duration,
+            POINT_SAMPLE_DT,
+            settle,
+            contact_torque,
+        )
+        for i, j in jobs
+    }
+    todo = []
+    for ij in jobs:
+        known = None if keys[ij] is None else _SEVERITIES.get(keys[ij])
+        if known is None:
+            todo.append(ij)
+        else:
+            sev[ij] = known
+    chain = None
+    if todo and all(keys[ij] is not None for ij in todo):
+        if _fast_scalars(settle, POINT_SAMPLE_DT, [float(r[j]) for _, j in todo]):
+            chain = _checked(model, keys[todo[0]], contact_torque)
+            if not lanes_apply(chain, [surfaces[j] for _, j in todo], [laws[i] for i, _ in todo]):
+                chain = None
+    if chain is not None:
+        # the points side by side, a share of them in each thread
+        parts = [todo[k::threads] for k in range(min(threads, len(todo)))]
+
+        def lanes(part):
+            speeds = bit_speed_lanes(
+                chain,
+                [surfaces[j] for _, j in part],
+                [laws[i] for i, _ in part],
+                duration,
+                POINT_SAMPLE_DT,
+            )
+            return [
+                _severity_of(b, float(r[j]), settle) for b, (_, j) in zip(speeds, part, strict=True)
+            ]
+
+        with ThreadPoolExecutor(max_workers=len(parts)) as pool:
+            for part, found in zip(parts, pool.map(lanes, parts), strict=True):
+                for ij, s in zip(part, found, strict=True):
+                    sev[ij] = s
+                    _remember(keys[ij], s)
+        return sev
 
     def one(ij):
         i, j = ij
         return point_severity(
             model,
-            ConstantSpeed(float(r[j])),
+            surfaces[j],
             laws[i],
             float(r[j]),
             duration=duration,
@@ -407,9 +494,7 @@ def severity_grid(
             contact_torque=contact_torque,
         )
 
-    sev = np.empty((len(laws), r.size))
-    jobs = [(i, j) for i in range(len(laws)) for j in range(r.size)]
-    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-        for (i, j), s in zip(jobs, pool.map(one, jobs), strict=True):
-            sev[i, j] = s
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        for ij, s in zip(todo, pool.map(one, todo), strict=True):
+            sev[ij] = s
     return sev

@@ -48,7 +48,9 @@ from drillsim.dynamics.laws import RPM
 __all__ = [
     "TorsionalResult",
     "bit_speed",
+    "bit_speed_lanes",
     "checked_chain",
+    "lanes_apply",
     "natural_frequencies",
     "simulate_torsional",
     "stable_time_step",
@@ -552,3 +554,170 @@ def bit_speed(chain: tuple, surface, bit, duration: float, sample_dt: float) -> 
         np.zeros(n),
     )[1]
     return wb / RPM
+
+
+# -- many surface speeds at once ------------------------------------------------------------
+# The stick-slip window and the SSS map simulate one chain at a grid of bit laws and surface
+# speeds. Where the grid's points share the step, they run side by side, one lane each: the
+# lanes' loops are independent, so the compiler runs them in vector registers, about twice as
+# fast a point as one at a time.
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def constant_speed_lanes_kernel(J, K, C, CS, w_set, bits, dt, n_steps, every):
+    """Bit speeds of :func:`simulate_kernel` [rad/s] for a rigid spring 0 under constant
+    speed without contact friction, one lane per (set speed ``w_set`` [rad/s], bit law row of
+    ``bits``), shape ``(lanes, samples)``.
+
+    The operations of :func:`simulate_kernel` in that case, in the same order, for each lane
+    (tested bit for bit), from rest: node 0 turns at the set speed, the springs' torques, the
+    inner nodes' leapfrog kicks (the first a half step), the bit's Karnopp friction; the sample at
+    ``t`` is the mean of the half-step speeds about it. Needs two nodes or more.
+    """
+    # pragma: no cover - compiled; the same code runs uncompiled as its py_func
+    n = J.shape[0]
+    b = n - 1
+    lanes = w_set.shape[0]
+    n_out = n_steps // every + 1
+    bit_out = np.empty((lanes, n_out))
+    th = np.zeros((n, lanes))
+    w = np.zeros((n, lanes))
+    T = np.zeros((n + 1, lanes))  # spring torques; T[n] = 0 below the bit
+    stuck = np.empty(lanes, dtype=np.bool_)
+    for lane in range(lanes):
+        stuck[lane] = int(bits[lane, 0]) != 2  # from rest, as simulate_kernel's w0 = 0
+    jlin = J + 0.5 * dt * C
+    inv_lin = 1.0 / jlin
+    w_half = np.empty(lanes)
+    k_out = 0
+    countdown = 0
+    for step in range(n_steps + 1):
+        t = step * dt
+        kick = 0.5 * dt if step == 0 else dt
+        for i in range(1, n):
+            k_i = K[i]
+            cs_i = CS[i]
+            for lane in range(lanes):
+                T[i, lane] = k_i * (th[i - 1, lane] - th[i, lane]) + cs_i * (
+                    w[i - 1, lane] - w[i, lane]
+                )
+        record = countdown == 0
+        countdown = every - 1 if record else countdown - 1
+        if record:
+            half = 1.0 if step == 0 else 0.5  # at t = 0 the speeds are the initial ones
+            for lane in range(lanes):
+                w_half[lane] = half * w[b, lane]
+        t_next = t + dt
+        for lane in range(lanes):
+            th[0, lane] = w_set[lane] * t_next
+            w[0, lane] = w_set[lane]
+        # (simulate_kernel's first step takes another inverse for these nodes; from rest their
+        # torques are zero then and so is the kick, whatever it is multiplied by)
+        for i in range(1, b):
+            c_i = C[i]
+            inv = inv_lin[i]
+            for lane in range(lanes):
+                w[i, lane] += kick * (T[i, lane] - T[i + 1, lane] - c_i * w[i, lane]) * inv
+                th[i, lane] += dt * w[i, lane]
+        jb = J[b]
+        c_b = C[b]
+        for lane in range(lanes):
+            bmode = int(bits[lane, 0])
+            ts, tk, ws, w_smooth = bits[lane, 1], bits[lane, 2], bits[lane, 3], bits[lane, 4]
+            wb = w[b, lane]
+            applied = T[b, lane] - c_b * wb
+            c_lin = c_b
+            if bmode == 2:
+                wa = abs(wb)
+                tw = math.tanh(wb / w_smooth)
+                ex = math.exp(-wa / ws)
+                g = tk + (ts - tk) * ex
+                f = tw * g
+                df = (1.0 - tw * tw) / w_smooth * g - tw * (ts - tk) / ws * ex * (
+                    1.0 if wb >= 0 else -1.0
+                )
+                wb += kick * (applied - f) / (jb + 0.5 * kick * (c_lin + df))
+            elif stuck[lane]:
+                if abs(applied) <= ts:
+                    wb = 0.0
+                else:
+                    stuck[lane] = False
+                    s = 1.0 if applied > 0 else -1.0
+                    f0 = ts if bmode == 1 else tk
+                    wb = kick * (applied - s * f0) / (jb + 0.5 * kick * c_lin)
+            else:
+                s = 1.0 if wb > 0 else -1.0
+                wa = abs(wb)
+                df = 0.0
+                if bmode == 1:
+                    ex = math.exp(-wa / ws)
+                    f = tk + (ts - tk) * ex
+                    df = -(ts - tk) / ws * ex
+                else:
+                    f = tk
+                w_new = wb + kick * (applied - s * f) / (jb + 0.5 * kick * (c_lin + df))
+                if w_new * wb <= 0.0 and abs(applied) <= ts:
+                    w_new = 0.0
+                    stuck[lane] = True
+                wb = w_new
+            w[b, lane] = wb
+            th[b, lane] += dt * wb
+        if record:
+            for lane in range(lanes):
+                v = w_half[lane]
+                if step > 0:
+                    v += 0.5 * w[b, lane]
+                bit_out[lane, k_out] = v
+            k_out += 1
+    return bit_out
+
+
+def lanes_apply(chain: tuple, surfaces, bits) -> bool:
+    """Whether :func:`bit_speed_lanes` runs these points: a chain of two nodes or more with a
+    rigid spring 0 and no contact friction, constant-speed surfaces."""
+    J, k, _c, _cs, m, _eps = chain
+    return (
+        J.size >= 2
+        and math.isinf(k[0])
+        and not m.any()
+        and all(type(s).__name__ == "ConstantSpeed" for s in surfaces)
+        and all(hasattr(b, "kernel_params") for b in bits)
+    )
+
+
+def bit_speed_lanes(chain: tuple, surfaces, bits, duration: float, sample_dt: float) -> list:
+    """:func:`bit_speed` of many (surface, bit law) points on one :func:`checked_chain`, the
+    points that share a step side by side [rev/min], one array each, in order.
+
+    For the points :func:`lanes_apply` accepts; the same numbers as :func:`bit_speed` point by
+    point (tested).
+    """
+    J, k, c, cs, _m, _eps = chain
+    if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
+        raise ValueError(
+            f"duration must be in (0, 1e5] s and sample_dt > 0 s, got {duration!r}, {sample_dt!r}"
+        )
+    if not lanes_apply(chain, surfaces, bits):
+        raise ValueError("bit_speed_lanes needs the points lanes_apply accepts")
+    steps = [
+        as_scalar("dt", _step_bound(J, k, b), lo=0.0, lo_open=True, hi=1.0, unit="s") for b in bits
+    ]
+    out: list = [None] * len(bits)
+    for dt in dict.fromkeys(steps):  # each step once, in the order first met
+        idx = [i for i, s in enumerate(steps) if s == dt]
+        w_set = np.array([surfaces[i].kernel_params()[1] for i in idx])
+        params = np.array([bits[i].kernel_params() for i in idx])
+        rows = constant_speed_lanes_kernel(
+            J,
+            k,
+            c,
+            cs,
+            w_set,
+            params,
+            dt,
+            max(1, math.ceil(duration / dt)),
+            max(1, round(sample_dt / dt)),
+        )
+        for lane, i in enumerate(idx):
+            out[i] = rows[lane] / RPM
+    return out

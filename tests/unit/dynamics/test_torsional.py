@@ -276,3 +276,65 @@ def test_the_step_follows_the_chain_it_is_asked_for():
     assert stable_time_step(j, k) == pytest.approx(0.02 / 1000.0, rel=1e-12)
     k[0] = 1e4
     assert stable_time_step(j, k) == pytest.approx(0.02 / 100.0, rel=1e-12)
+
+
+def _rigid_chain(rng, n=5):
+    J = rng.uniform(2.0, 40.0, n)
+    K = np.concatenate([[np.inf], rng.uniform(2e3, 2e4, n - 1)])
+    return J, K, rng.uniform(0.1, 3.0, n), rng.uniform(0.0, 2.0, n)
+
+
+def test_points_side_by_side_are_each_the_points_own_run(rng):
+    # the grid's lanes: every point's bit speed is bit_speed's, bit for bit, whatever its law
+    # (Coulomb, Stribeck, smooth Stribeck) and its step (a steep velocity weakening sets a
+    # shorter one, and its points run as a group of their own)
+    from drillsim.dynamics import stable_time_step
+    from drillsim.dynamics.torsional import bit_speed, bit_speed_lanes, checked_chain
+
+    for n in (2, 5):
+        J, K, C, CS = _rigid_chain(rng, n)
+        chain = checked_chain(J, K, C, CS)
+        laws = [
+            CoulombFriction(6e3, 4e3),
+            StribeckFriction(9e3, 5e3, 30.0),
+            StribeckFriction(9e3, 1e3, 0.5),  # steep: its own, shorter step
+            SmoothStribeckFriction(9e3, 5e3, 30.0, 1.0),
+        ]
+        steps = {stable_time_step(J, K, C, bit=law) for law in laws}
+        assert len(steps) >= 2  # the points run in more than one group
+        points = [(ConstantSpeed(rpm), law) for law in laws for rpm in (20.0, 60.0, 140.0)]
+        got = bit_speed_lanes(chain, [p[0] for p in points], [p[1] for p in points], 6.0, 0.05)
+        for (surface, law), speeds in zip(points, got, strict=True):
+            assert np.array_equal(speeds, bit_speed(chain, surface, law, 6.0, 0.05))
+        assert len({s.tobytes() for s in got}) == len(points)  # each lane a run of its own
+
+
+def test_the_lanes_take_only_rigidly_driven_chains_at_constant_speed(rng):
+    from drillsim.dynamics.torsional import bit_speed_lanes, checked_chain, lanes_apply
+
+    J, K, C, CS = _rigid_chain(rng)
+    law = [StribeckFriction(9e3, 5e3, 30.0)]
+    assert lanes_apply(checked_chain(J, K, C, CS), [ConstantSpeed(60.0)], law)
+    spring = np.concatenate([[5e4], K[1:]])
+    others = [
+        (checked_chain(J, K, C, CS, contact_torque=50.0), ConstantSpeed(60.0)),  # contact
+        (checked_chain(J, spring, C, CS), ConstantSpeed(60.0)),  # a spring above node 0
+        (checked_chain(J, K, C, CS), PISpeedControl(60.0, 500.0, 200.0, 20.0, 2e4)),
+        (checked_chain(J[:1], K[:1], C[:1], CS[:1]), ConstantSpeed(60.0)),  # one node
+    ]
+    for chain, surface in others:
+        assert not lanes_apply(chain, [surface], law)
+        with pytest.raises(ValueError, match="lanes_apply"):
+            bit_speed_lanes(chain, [surface], law, 5.0, 0.05)
+    with pytest.raises(ValueError, match="duration"):
+        bit_speed_lanes(checked_chain(J, K, C, CS), [ConstantSpeed(60.0)], law, 0.0, 0.05)
+
+
+def test_compiled_lanes_agree_with_plain_python(rng):
+    from drillsim.dynamics.torsional import constant_speed_lanes_kernel as kernel
+
+    J, K, C, CS = _rigid_chain(rng, 4)
+    w_set = np.array([30.0, 90.0]) * RPM
+    bits = np.array([StribeckFriction(9e3, 5e3, 30.0).kernel_params()] * 2)
+    args = (J, K, C, CS, w_set, bits, 2e-3, 1500, 10)
+    assert np.array_equal(kernel(*args), kernel.py_func(*args))
