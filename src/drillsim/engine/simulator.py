@@ -295,7 +295,7 @@ class Simulator:
             return
         self._bucket = key
         sv = self.hole.survey(f"{self.scenario.name} drilled")
-        depth = self.hole_depth
+        depth = self.hole.depth
         string_model = StringModel(
             sv, self.string, self.wellbore, self.scenario.mud.density, max_course=30.0
         )
@@ -444,13 +444,13 @@ class Simulator:
         """The rig crew owns the string during a connection: its setpoints replace the
         controller's. In: the controller's setpoints. Out: ``setpoints``, ``limits``."""
         crew = self.crew
-        if crew.stand_down(self.hole_depth, self.bit_depth):
-            crew.start_connection(self.t, self.hole_depth)
+        if crew.stand_down(self.hole.depth, self.bit_depth):
+            crew.start_connection(self.t, self.hole.depth)
         if crew.busy:
             st.setpoints, ended = crew.setpoints(st.setpoints, self.dt, self.t, self.hole)
             if ended:
-                self.bit_depth = self.hole_depth
-        st.limits = self.scenario.roadmap_at(self.hole_depth)
+                self.bit_depth = self.hole.depth
+        st.limits = self.scenario.roadmap_at(self.hole.depth)
         st.bit_depth_start = self.bit_depth
 
     def _equipment(self, st: StepState) -> None:
@@ -512,15 +512,15 @@ class Simulator:
             # dWOB/dt = K_ax (v_block - ROP) (ROP of the previous step; K_ax dt dROP/dWOB is
             # below 0.2 for these strings, well inside explicit Euler's stability)
             v_block = max(st.setpoints.block_speed, 0.0)
-            if self.bit_depth >= self.hole_depth - 1e-6:
+            if self.bit_depth >= self.hole.depth - 1e-6:
                 self.wob = max(self.wob + self.axial_stiffness * (v_block - self.rop) * dt, 0.0)
             else:  # still going down to tag bottom
                 self.wob = 0.0
-                self.bit_depth = min(self.bit_depth + max(v_block, 0.01) * dt, self.hole_depth)
-            st.on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and self.wob > 0
+                self.bit_depth = min(self.bit_depth + max(v_block, 0.01) * dt, self.hole.depth)
+            st.on_bottom = self.bit_depth >= self.hole.depth - 1e-6 and self.wob > 0
         else:
-            st.on_bottom = self.bit_depth >= self.hole_depth - 1e-6 and st.wob_request > 0
-            if self.bit_depth < self.hole_depth - 1e-6:
+            st.on_bottom = self.bit_depth >= self.hole.depth - 1e-6 and st.wob_request > 0
+            if self.bit_depth < self.hole.depth - 1e-6:
                 # a bit off bottom carries no weight: picking up releases the WOB at once
                 self.wob = 0.0
             else:
@@ -676,7 +676,7 @@ class Simulator:
         w = as_scalar("wob", wob, lo=0.0, hi=5e6, unit="N")
         n = as_scalar("rpm", rpm, lo=0.0, hi=1000.0, unit="rev/min")
         self._refresh()
-        q = self.scenario.roadmap_at(self.hole_depth).flow_rate if flow_rate is None else flow_rate
+        q = self.scenario.roadmap_at(self.hole.depth).flow_rate if flow_rate is None else flow_rate
         q = as_scalar("flow_rate", q, lo=0.0, hi=1.0, unit="m^3/s")
         circ = self.circulation.solve(q, rop=self.rop, check=False)
         ccs = self._rock_at(circ)[1]
@@ -744,7 +744,7 @@ class Simulator:
         if st.on_bottom:
             ds = st.rop * dt
             self._extend(ds, st.setpoints, st.sliding)
-            self.bit_depth = self.hole_depth
+            self.bit_depth = self.hole.depth
             f = self.formation
             bit = self.scenario.bit
             rate = bit.wear_coefficient * f.abrasiveness * (f.ucs / 100e6)
@@ -791,7 +791,7 @@ class Simulator:
         hookload = s["hookload"].read(t, hook_ind, draws)
         wob_surface = max(st.rotating_weight - hook_true, 0.0)
         spp_true = st.circulation.standpipe_pressure if flow > 0 else 0.0
-        mwd_depth = max(self.hole_depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
+        mwd_depth = max(self.hole.depth - self.scenario.sensors.mwd_bit_to_sensor, 0.0)
         surface_torque = st.surface_torque
         # the channels in _channels_read's order
         meas = Measurements(
@@ -808,7 +808,7 @@ class Simulator:
             block_position=s["block"].read(t, self._block_position(), draws),
             # the MWD's four channels (read last), set below with the pumps on
             bit_depth=self.bit_depth,
-            hole_depth=self.hole_depth,
+            hole_depth=self.hole.depth,
             rop=self.rop,
             wob=wob_surface,
             mwd_depth=mwd_depth,
@@ -877,11 +877,11 @@ class Simulator:
                 )
             else:
                 self.events.append((t, "well_control", "bottomhole pressure above pore again"))
-        if self.hole_depth >= self.total_depth - 1e-6 and not self.crew.busy:
+        if self.hole.depth >= self.total_depth - 1e-6 and not self.crew.busy:
             self.done = True
             meas.done = True
             meas.rig_state = RigState.FINISHED
-            self.events.append((self.t, "td", f"TD reached at {self.hole_depth:.1f} m MD"))
+            self.events.append((self.t, "td", f"TD reached at {self.hole.depth:.1f} m MD"))
         if t >= self.scenario.simulation.max_time:
             self.done = True
             meas.done = True
@@ -910,9 +910,9 @@ class Simulator:
         if stage not in (None, "pick_up", "to_bottom"):
             return  # in slips or circulating at the connection: the block stands still
         if (stage is None and sp.on_bottom) or stage == "to_bottom":
-            self.bit_depth = min(self.bit_depth + v * dt, self.hole_depth)
+            self.bit_depth = min(self.bit_depth + v * dt, self.hole.depth)
         else:  # picking up, or held off bottom
-            self.bit_depth = max(self.bit_depth - v * dt, self.hole_depth - _PICK_UP)
+            self.bit_depth = max(self.bit_depth - v * dt, self.hole.depth - _PICK_UP)
 
     def windup(self) -> float:
         """Twist of the string under the motor's reactive torque while sliding [deg].
@@ -923,7 +923,7 @@ class Simulator:
         is neglected -- the upper bound of the offset).
         """
         pipe = self.string.components[-1]
-        length = max(self.hole_depth - self.string.bha_length, 0.0)
+        length = max(self.hole.depth - self.string.bha_length, 0.0)
         return torsional_windup(self.tob, length, pipe.material.shear_modulus, pipe.polar_moment)
 
     def _extend(self, ds, sp, sliding):
