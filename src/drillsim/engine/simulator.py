@@ -325,7 +325,7 @@ class Simulator:
             td_properties=td_props,
             # off-bottom rotating weight: depends on the hole only, the WOB reference of the rig
             rotating_weight=_loads(td_geom, td_props, "rotating", 0.0, 0.0)[0],
-            max_wob=string_model.max_wob(depth, mode, wob_cap=_WOB_CAP),
+            max_wob=string_model.max_wob(depth, mode, wob_cap=_WOB_CAP, geometry=g),
             circulation=circulation,
             tvd_bit=tvd_bit,
             formation=formation_at(self.scenario.formations, tvd_bit),

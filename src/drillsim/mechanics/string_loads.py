@@ -294,16 +294,24 @@ class StringModel:
         return _buckling(g, res)
 
     def max_wob(
-        self, bit_depth: float, mode: str = "drilling", *, tob: float = 0.0, wob_cap: float = 2.0e6
+        self,
+        bit_depth: float,
+        mode: str = "drilling",
+        *,
+        tob: float = 0.0,
+        wob_cap: float = 2.0e6,
+        geometry: StringGeometry | None = None,
     ) -> float:
         """Largest WOB that keeps every course out of helical buckling [N].
 
         Compression anywhere grows monotonically with WOB, so the limit is found by
-        bisection to 1 N. Returns ``wob_cap`` if even that does not buckle the string.
+        bisection to 1 N. Returns ``wob_cap`` [N] if even that does not buckle the string.
+        ``tob`` is the torque on bit [N.m]; ``geometry``, this model's :meth:`geometry` at
+        ``bit_depth`` [m] when the caller has it already (as :meth:`loads` takes it).
         """
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
-        g = self.geometry(bit_depth)
+        g = geometry if geometry is not None else self.geometry(bit_depth)
         # what the WOB does not change, once: the kernel's inputs (checked as torque_drag
         # checks them) and each course's helical limit; the search's trials then run the
         # kernel alone -- the same numbers :meth:`buckling` gives at each trial (tested)

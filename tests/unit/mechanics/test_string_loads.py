@@ -83,6 +83,17 @@ def test_max_wob_is_the_helical_onset_to_two_newtons(mode, tob):
         model.max_wob(depth, mode, tob=math.nan)
 
 
+def test_max_wob_on_a_geometry_given_is_the_geometry_it_would_build():
+    # the simulator passes the geometry it built for the bucket: the same limit as when
+    # max_wob builds it; a geometry of another depth is what it computes on
+    w = default_well()
+    model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
+    td = w.plan.total_depth
+    assert model.max_wob(td, "sliding", geometry=model.geometry(td)) == model.max_wob(td, "sliding")
+    shallower = model.max_wob(td, "sliding", geometry=model.geometry(1500.0))
+    assert shallower == model.max_wob(1500.0, "sliding") != model.max_wob(td, "sliding")
+
+
 def test_broomstick_is_ordered():
     w = default_well()
     model = StringModel(w.plan.survey, w.string, w.wellbore, w.mud_density)
