@@ -403,9 +403,11 @@ class Survey:
         k = np.clip(np.searchsorted(self.md, q, side="right") - 1, 0, len(self) - 2)
         ds = self.md[k + 1] - self.md[k]
         f = np.where(ds > 0, (q - self.md[k]) / np.where(ds > 0, ds, 1.0), 0.0)
-        t = tangent(self.inc, self.azi)
-        t1, t2 = t[k], t[k + 1]
-        beta = np.radians(self.dogleg[k + 1])
+        # the tangents and doglegs of the courses asked for only, not of every station (a
+        # growing hole's survey has thousands; elementwise, the same numbers)
+        t1 = tangent(self.inc[k], self.azi[k])
+        t2 = tangent(self.inc[k + 1], self.azi[k + 1])
+        beta = np.radians(self.dls[k + 1] * (self.md[k + 1] - self.md[k]) / 30.0)
         sb = np.sin(beta)
         straight = beta < 1e-9
         w1 = np.where(straight, 1.0 - f, np.sin((1.0 - f) * beta) / np.where(straight, 1.0, sb))
