@@ -332,6 +332,15 @@ def natural_frequencies(inertia, stiffness) -> np.ndarray:
     node 0 itself fixed.
     """
     J, k, _ = _check_chain(inertia, stiffness, 0.0)
+    return _frequencies(J.tobytes(), k.tobytes()).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _frequencies(inertia: bytes, stiffness: bytes) -> np.ndarray:
+    """:func:`natural_frequencies` of a checked chain by the bytes of its arrays [Hz]: the
+    simulator asks for a new bucket's chain once for its stick-slip frequency and once more
+    for the step of its severity points (read-only; callers get a copy)."""
+    J, k = np.frombuffer(inertia), np.frombuffer(stiffness)
     n = J.size
     kk = np.zeros((n, n))
     for i in range(n):
@@ -357,7 +366,7 @@ def _elastic_step(inertia: bytes, stiffness: bytes) -> float:
     stiffnesses: the simulator's severity cache and the stick-slip window simulate one chain
     tens to hundreds of times, and its eigenproblem is 7 % of a 30 s point on the 13-node
     string."""
-    f = natural_frequencies(np.frombuffer(inertia), np.frombuffer(stiffness))
+    f = _frequencies(inertia, stiffness)
     w_max = 2.0 * math.pi * float(f[-1]) if f.size else 1.0
     w_min = 2.0 * math.pi * float(f[0]) if f.size else 1.0
     # 0.1 rad per step on the highest mode (leapfrog phase error ~ (w dt)^2 / 24), and at

@@ -338,3 +338,17 @@ def test_compiled_lanes_agree_with_plain_python(rng):
     bits = np.array([StribeckFriction(9e3, 5e3, 30.0).kernel_params()] * 2)
     args = (J, K, C, CS, w_set, bits, 2e-3, 1500, 10)
     assert np.array_equal(kernel(*args), kernel.py_func(*args))
+
+
+def test_natural_frequencies_of_two_masses_and_a_copy_each_time():
+    # two inertias under two springs, the top one to a fixed end: w^2 are the roots of
+    # J1 J2 l^2 - (J1 k2 + J2 (k1 + k2)) l + k1 k2 = 0; the chain asked again (as the
+    # simulator and its severity points do) gives the same, whatever was done to the first
+    j1, j2, k1, k2 = 3.0, 7.0, 2e4, 5e3
+    a, b, c = j1 * j2, -(j1 * k2 + j2 * (k1 + k2)), k1 * k2
+    roots = sorted((-b + sg * math.sqrt(b * b - 4 * a * c)) / (2 * a) for sg in (-1, 1))
+    expected = np.sqrt(roots) / (2 * math.pi)
+    f = natural_frequencies([j1, j2], [k1, k2])
+    assert f == pytest.approx(expected, rel=1e-12)  # the eigen-solver's round-off
+    f[:] = 0.0
+    assert natural_frequencies([j1, j2], [k1, k2]) == pytest.approx(expected, rel=1e-12)
