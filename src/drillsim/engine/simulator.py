@@ -290,7 +290,7 @@ class Simulator:
     def _refresh(self):
         """Rebuild the models of the hole -- string geometry, buckling limit, circulating
         system, torsional string -- when it has grown by another bucket."""
-        key = int(self.hole_depth // _BUCKET)
+        key = int(self.hole.depth // _BUCKET)
         if key == self._bucket:
             return
         self._bucket = key
