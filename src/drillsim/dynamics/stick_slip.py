@@ -201,6 +201,8 @@ def _checked(model, key, contact_torque) -> tuple:
             model.structural_damping,
             0.0 if contact is None else contact,
         )
+        # copies of its own: the model's arrays can change in place after their bytes are a key
+        chain = tuple(np.array(x) if isinstance(x, np.ndarray) else x for x in chain)
         if len(_CHAINS) >= _CHAINS_SIZE:
             _CHAINS.clear()
         _CHAINS[key[:5]] = chain
@@ -453,8 +455,10 @@ def severity_grid(
             todo.append(ij)
         else:
             sev[ij] = known
+    if not todo:
+        return sev
     chain = None
-    if todo and all(keys[ij] is not None for ij in todo):
+    if all(keys[ij] is not None for ij in todo):
         if _fast_scalars(settle, POINT_SAMPLE_DT, [float(r[j]) for _, j in todo]):
             chain = _checked(model, keys[todo[0]], contact_torque)
             if not lanes_apply(chain, [surfaces[j] for _, j in todo], [laws[i] for i, _ in todo]):

@@ -253,3 +253,26 @@ def test_a_stalled_bit_is_severe_though_it_does_not_oscillate():
     # a frictionless bit turns steadily: only the start-up transient's tail, far under the
     # 0.5 threshold of a safe point
     assert free < 0.05
+
+
+def test_a_chain_changed_in_place_is_a_chain_of_its_own():
+    # the checked chains are kept by the bytes of the model's arrays: a model whose arrays
+    # are changed in place after a point gives the changed chain's severity, and the first
+    # chain's points stay the first chain's
+    w, model = well_model()
+    law = BitRockFriction(150e3, w.bit_diameter, 1.0, 0.6, 30.0)
+    inertia = model.inertia * 1.000321  # a chain no other test asks for
+    chain = type(model)(
+        inertia, model.stiffness, model.damping, model.structural_damping, model.depth
+    )
+    before = point_severity(chain, ConstantSpeed(70.0), law, 70.0)
+    first = type(model)(
+        inertia.copy(), model.stiffness, model.damping, model.structural_damping, model.depth
+    )
+    inertia *= 1.5  # in place
+    after = point_severity(chain, ConstantSpeed(75.0), law, 75.0)
+    assert after == simulated_severity(chain, law, 75.0)
+    assert point_severity(first, ConstantSpeed(75.0), law, 75.0) == simulated_severity(
+        first, law, 75.0
+    )
+    assert before == simulated_severity(first, law, 70.0)
