@@ -806,12 +806,12 @@ class Simulator:
             flow_in=max(s["flow_in"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             flow_out=max(s["flow_out"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             block_position=s["block"].read(t, self._block_position(), draws),
-            # the MWD's four channels (read last), set below with the pumps on
             bit_depth=self.bit_depth,
             hole_depth=self.hole.depth,
             rop=self.rop,
             wob=wob_surface,
             mwd_depth=mwd_depth,
+            # the MWD's four channels are read last, below, with the pumps on
             mwd_inc=math.nan,
             mwd_azi=math.nan,
             mwd_toolface=math.nan,
