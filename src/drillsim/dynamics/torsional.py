@@ -91,6 +91,48 @@ class TorsionalResult:
     dt: float
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def bit_kick(wb, applied, c_lin, jb, kick, stuck, bmode, ts, tk, ws, w_smooth):
+    """The bit node's kick under its friction law: ``(speed [rad/s], stuck)`` after it.
+
+    ``applied`` [N.m] is the spring's torque on the bit less its linearised drag (``c_lin``
+    [N.m.s/rad]), ``jb`` its inertia [kg.m^2], ``kick`` the step [s]; the law is the kernel
+    code ``bmode`` (0 Coulomb, 1 Stribeck, 2 smooth Stribeck) with static and kinetic torques
+    ``ts``, ``tk`` [N.m], decay speed ``ws`` and smoothing speed ``w_smooth`` [rad/s].
+    Karnopp's stick: a stuck bit stays at rest while the applied torque is within the static
+    torque; a sliding one sticks when its speed would cross zero with a torque it can hold.
+    The friction's slope at the speed is taken implicitly (trapezoidal), as the damping's.
+    Shared by :func:`simulate_kernel` and :func:`constant_speed_lanes_kernel`.
+    """
+    if bmode == 2:
+        wa = abs(wb)
+        tw = math.tanh(wb / w_smooth)
+        ex = math.exp(-wa / ws)
+        g = tk + (ts - tk) * ex
+        f = tw * g
+        df = (1.0 - tw * tw) / w_smooth * g - tw * (ts - tk) / ws * ex * (1.0 if wb >= 0 else -1.0)
+        return wb + kick * (applied - f) / (jb + 0.5 * kick * (c_lin + df)), stuck
+    if stuck:
+        if abs(applied) <= ts:
+            return 0.0, True
+        s = 1.0 if applied > 0 else -1.0
+        f0 = ts if bmode == 1 else tk
+        return kick * (applied - s * f0) / (jb + 0.5 * kick * c_lin), False
+    s = 1.0 if wb > 0 else -1.0
+    wa = abs(wb)
+    df = 0.0
+    if bmode == 1:
+        ex = math.exp(-wa / ws)
+        f = tk + (ts - tk) * ex
+        df = -(ts - tk) / ws * ex
+    else:
+        f = tk
+    w_new = wb + kick * (applied - s * f) / (jb + 0.5 * kick * (c_lin + df))
+    if w_new * wb <= 0.0 and abs(applied) <= ts:
+        return 0.0, True
+    return w_new, False
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0):
     # pragma: no cover - compiled; the same code runs uncompiled as simulate_kernel.py_func
@@ -259,39 +301,9 @@ def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0)
                 th_ = math.tanh(w[b] / eps)
                 applied -= M[b] * th_
                 c_lin += M[b] / eps * (1.0 - th_ * th_)
-            if bmode == 2:
-                wa = abs(w[b])
-                tw = math.tanh(w[b] / w_smooth)
-                ex = math.exp(-wa / ws)
-                g = tk + (ts - tk) * ex
-                f = tw * g
-                df = (1.0 - tw * tw) / w_smooth * g - tw * (ts - tk) / ws * ex * (
-                    1.0 if w[b] >= 0 else -1.0
-                )
-                w[b] += kick * (applied - f) / (jb + 0.5 * kick * (c_lin + df))
-            elif stuck:
-                if abs(applied) <= ts:
-                    w[b] = 0.0
-                else:
-                    stuck = False
-                    s = 1.0 if applied > 0 else -1.0
-                    f0 = ts if bmode == 1 else tk
-                    w[b] = kick * (applied - s * f0) / (jb + 0.5 * kick * c_lin)
-            else:
-                s = 1.0 if w[b] > 0 else -1.0
-                wa = abs(w[b])
-                df = 0.0
-                if bmode == 1:
-                    ex = math.exp(-wa / ws)
-                    f = tk + (ts - tk) * ex
-                    df = -(ts - tk) / ws * ex
-                else:
-                    f = tk
-                w_new = w[b] + kick * (applied - s * f) / (jb + 0.5 * kick * (c_lin + df))
-                if w_new * w[b] <= 0.0 and abs(applied) <= ts:
-                    w_new = 0.0
-                    stuck = True
-                w[b] = w_new
+            w[b], stuck = bit_kick(
+                w[b], applied, c_lin, jb, kick, stuck, bmode, ts, tk, ws, w_smooth
+            )
             th[b] += dt * w[b]
         # -- top drive ----------------------------------------------------------------------------
         if (mode == 1 or mode == 2) and not rigid:
@@ -636,39 +648,9 @@ def constant_speed_lanes_kernel(J, K, C, CS, w_set, bits, dt, n_steps, every):
             wb = w[b, lane]
             applied = T[b, lane] - c_b * wb
             c_lin = c_b
-            if bmode == 2:
-                wa = abs(wb)
-                tw = math.tanh(wb / w_smooth)
-                ex = math.exp(-wa / ws)
-                g = tk + (ts - tk) * ex
-                f = tw * g
-                df = (1.0 - tw * tw) / w_smooth * g - tw * (ts - tk) / ws * ex * (
-                    1.0 if wb >= 0 else -1.0
-                )
-                wb += kick * (applied - f) / (jb + 0.5 * kick * (c_lin + df))
-            elif stuck[lane]:
-                if abs(applied) <= ts:
-                    wb = 0.0
-                else:
-                    stuck[lane] = False
-                    s = 1.0 if applied > 0 else -1.0
-                    f0 = ts if bmode == 1 else tk
-                    wb = kick * (applied - s * f0) / (jb + 0.5 * kick * c_lin)
-            else:
-                s = 1.0 if wb > 0 else -1.0
-                wa = abs(wb)
-                df = 0.0
-                if bmode == 1:
-                    ex = math.exp(-wa / ws)
-                    f = tk + (ts - tk) * ex
-                    df = -(ts - tk) / ws * ex
-                else:
-                    f = tk
-                w_new = wb + kick * (applied - s * f) / (jb + 0.5 * kick * (c_lin + df))
-                if w_new * wb <= 0.0 and abs(applied) <= ts:
-                    w_new = 0.0
-                    stuck[lane] = True
-                wb = w_new
+            wb, stuck[lane] = bit_kick(
+                wb, applied, c_lin, jb, kick, stuck[lane], bmode, ts, tk, ws, w_smooth
+            )
             w[b, lane] = wb
             th[b, lane] += dt * wb
         if record:
