@@ -682,6 +682,31 @@ def bit_speed_lanes(chain: tuple, surfaces, bits, duration: float, sample_dt: fl
 
     For the points :func:`lanes_apply` accepts; the same numbers as :func:`bit_speed` point by
     point (tested).
+
+    Parameters
+    ----------
+    chain : tuple
+        :func:`checked_chain` of a rigidly driven chain without contact friction.
+    surfaces : sequence of ConstantSpeed
+        The top drive's speed of each point.
+    bits : sequence of friction laws
+        The bit's law of each point (CoulombFriction, StribeckFriction, ...).
+    duration, sample_dt : float
+        Simulated time from rest and sampling interval [s].
+
+    Examples
+    --------
+    Three speeds on a rigidly driven two-node string with a sticky bit:
+
+    >>> import numpy as np
+    >>> from drillsim.dynamics import ConstantSpeed, CoulombFriction
+    >>> chain = checked_chain([1.0, 500.0], [np.inf, 1e3], [0.0, 0.0])
+    >>> points = [ConstantSpeed(r) for r in (30.0, 60.0, 90.0)]
+    >>> law = CoulombFriction(8e3, 5e3)
+    >>> fast = bit_speed_lanes(chain, points, [law] * 3, 20.0, 0.01)
+    >>> all(np.array_equal(f, bit_speed(chain, p, law, 20.0, 0.01))
+    ...     for f, p in zip(fast, points))
+    True
     """
     J, k, c, cs, _m, _eps = chain
     if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
