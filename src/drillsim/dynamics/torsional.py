@@ -476,11 +476,8 @@ def simulate_torsional(
     n = J.size
     duration = as_scalar("duration", duration, lo=0.0, lo_open=True, hi=1e5, unit="s")
     sp = _surface_params(k, surface, bit)
-    if dt is None:
-        dt = _step_bound(J, k, bit)
-    dt = as_scalar("dt", dt, lo=0.0, lo_open=True, hi=1.0, unit="s")
-    n_steps = max(1, math.ceil(duration / dt))
-    every = 1 if sample_dt is None else max(1, round(sample_dt / dt))
+    dt = _checked_step(J, k, bit, dt)
+    n_steps, every = _sampling(duration, dt, sample_dt)
     th0 = (
         np.zeros(n)
         if initial_angles is None
@@ -530,6 +527,30 @@ def checked_chain(
     return J, k, c, cs, m, eps
 
 
+def _checked_step(J, k, bit, dt=None) -> float:
+    """The integration step [s]: ``dt``, or the chain's and the bit's bound
+    (:func:`stable_time_step`) if None, checked to be in (0, 1] s."""
+    return as_scalar(
+        "dt", _step_bound(J, k, bit) if dt is None else dt, lo=0.0, lo_open=True, hi=1.0, unit="s"
+    )
+
+
+def _sampling(duration: float, dt: float, sample_dt: float | None) -> tuple[int, int]:
+    """The steps of a run of ``duration`` [s] at ``dt`` [s], and the steps between its
+    samples, one every ``sample_dt`` [s] (rounded to a multiple of ``dt``; every step if
+    None)."""
+    every = 1 if sample_dt is None else max(1, round(sample_dt / dt))
+    return max(1, math.ceil(duration / dt)), every
+
+
+def _check_point(duration, sample_dt) -> None:
+    """The run of a severity point: ``duration`` in (0, 1e5] s, ``sample_dt`` > 0 s."""
+    if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
+        raise ValueError(
+            f"duration must be in (0, 1e5] s and sample_dt > 0 s, got {duration!r}, {sample_dt!r}"
+        )
+
+
 def _surface_params(k, surface, bit) -> tuple:
     """The surface boundary's kernel constants, once its laws are known to be laws."""
     if not hasattr(surface, "kernel_params") or not hasattr(bit, "kernel_params"):
@@ -552,27 +573,13 @@ def bit_speed(chain: tuple, surface, bit, duration: float, sample_dt: float) -> 
     chain again or converting the other outputs: the severity points' path.
     """
     J, k, c, cs, m, eps = chain
-    if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
-        raise ValueError(
-            f"duration must be in (0, 1e5] s and sample_dt > 0 s, got {duration!r}, {sample_dt!r}"
-        )
+    _check_point(duration, sample_dt)
     sp = _surface_params(k, surface, bit)
-    dt = as_scalar("dt", _step_bound(J, k, bit), lo=0.0, lo_open=True, hi=1.0, unit="s")
+    dt = _checked_step(J, k, bit)
+    n_steps, every = _sampling(duration, dt, sample_dt)
     n = J.size
     wb = simulate_kernel(
-        J,
-        k,
-        c,
-        cs,
-        m,
-        eps,
-        sp,
-        bit.kernel_params(),
-        dt,
-        max(1, math.ceil(duration / dt)),
-        max(1, round(sample_dt / dt)),
-        np.zeros(n),
-        np.zeros(n),
+        J, k, c, cs, m, eps, sp, bit.kernel_params(), dt, n_steps, every, np.zeros(n), np.zeros(n)
     )[1]
     return wb / RPM
 
@@ -665,13 +672,14 @@ def constant_speed_lanes_kernel(J, K, C, CS, w_set, bits, dt, n_steps, every):
 
 def lanes_apply(chain: tuple, surfaces, bits) -> bool:
     """Whether :func:`bit_speed_lanes` runs these points: a chain of two nodes or more with a
-    rigid spring 0 and no contact friction, constant-speed surfaces."""
+    rigid spring 0 and no contact friction, surfaces that hold a constant speed (the
+    kernel's mode 0, :class:`~drillsim.dynamics.ConstantSpeed`)."""
     J, k, _c, _cs, m, _eps = chain
     return (
         J.size >= 2
         and math.isinf(k[0])
         and not m.any()
-        and all(type(s).__name__ == "ConstantSpeed" for s in surfaces)
+        and all(hasattr(s, "kernel_params") and s.kernel_params()[0] == 0.0 for s in surfaces)
         and all(hasattr(b, "kernel_params") for b in bits)
     )
 
@@ -709,30 +717,17 @@ def bit_speed_lanes(chain: tuple, surfaces, bits, duration: float, sample_dt: fl
     True
     """
     J, k, c, cs, _m, _eps = chain
-    if not 0.0 < duration <= 1e5 or not sample_dt > 0.0:
-        raise ValueError(
-            f"duration must be in (0, 1e5] s and sample_dt > 0 s, got {duration!r}, {sample_dt!r}"
-        )
+    _check_point(duration, sample_dt)
     if not lanes_apply(chain, surfaces, bits):
         raise ValueError("bit_speed_lanes needs the points lanes_apply accepts")
-    steps = [
-        as_scalar("dt", _step_bound(J, k, b), lo=0.0, lo_open=True, hi=1.0, unit="s") for b in bits
-    ]
+    steps = [_checked_step(J, k, b) for b in bits]
     out: list = [None] * len(bits)
     for dt in dict.fromkeys(steps):  # each step once, in the order first met
         idx = [i for i, s in enumerate(steps) if s == dt]
         w_set = np.array([surfaces[i].kernel_params()[1] for i in idx])
         params = np.array([bits[i].kernel_params() for i in idx])
         rows = constant_speed_lanes_kernel(
-            J,
-            k,
-            c,
-            cs,
-            w_set,
-            params,
-            dt,
-            max(1, math.ceil(duration / dt)),
-            max(1, round(sample_dt / dt)),
+            J, k, c, cs, w_set, params, dt, *_sampling(duration, dt, sample_dt)
         )
         for lane, i in enumerate(idx):
             out[i] = rows[lane] / RPM
