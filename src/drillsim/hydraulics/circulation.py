@@ -321,6 +321,35 @@ def circulation_sums_kernel(
     )
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def standpipe_kernel(
+    q, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
+    tvd_bit, cuttings_density, transport_ratio
+):  # pragma: no cover - compiled
+    """The standpipe pressure [Pa] at flow ``q`` [m^3/s] and ROP ``rop`` [m/s], term by term
+    in :attr:`CirculationResult.standpipe_pressure`'s order, for a constant drive drop
+    ``drive`` [Pa]. ``sections``: the system's eight section arrays stacked in
+    :func:`circulation_kernel`'s order (length, pipe ID, pipe OD, hole, roughness, tool-joint
+    OD and ID, joint length). Each term is the arithmetic of the float helper it replaces
+    (:class:`SurfaceEquipment`, :func:`_nozzle_drop`, :func:`_cuttings_phi`,
+    :func:`_cuttings_head`), so the sum is ``solve(q, rop=rop, check=False)``'s to the last
+    bit (tested): what the pumps' flow search evaluates at every rate it tries."""
+    string, tj_in, annulus, tj_out = loss_sums(
+        circulation_kernel(
+            q, rho, eta, tau0, sections[0], sections[1], sections[2], sections[3],
+            sections[4], sections[5], sections[6], sections[7],
+        )
+    )  # fmt: skip
+    surface = surface_coefficient * rho * (q * q)
+    bit = rho * q * q / (2.0 * 0.95 * 0.95 * nozzle_area * nozzle_area) if q > 0 else 0.0
+    phi = 0.0
+    if q > 0:
+        made = rop * math.pi / 4.0 * hole_bit * hole_bit
+        phi = made / (made + transport_ratio * q) if made > 0 else 0.0
+    cut = phi * (cuttings_density - rho) * G * tvd_bit
+    return string + tj_in + annulus + tj_out + surface + drive + bit + cut
+
+
 @dataclass(frozen=True, eq=False)
 class CirculationResult:
     """The circulating pressures for one flow rate, term by term.
@@ -472,6 +501,8 @@ class CirculatingSystem:
         self.surface = surface or SurfaceEquipment()
         self._friction: dict = {}  # flow rate -> the kernel's losses at it (see solve)
         self._fields: dict = {}  # flow rate -> a solution's fields at it (_result_fields)
+        # (drive_pressure_drop, standpipe_kernel's constants), at first use
+        self._standpipe_args: tuple | None = None
         self.drive_pressure_drop = drive_pressure_drop
         self._build_sections()
 
@@ -518,6 +549,22 @@ class CirculatingSystem:
                 f"string od {self.pipe_od[k]} m fills the hole ({self.hole[k]} m) "
                 f"at md {mid[k]:.1f} m: no annulus to circulate through"
             )
+        # the sections in circulation_kernel's order, one array for standpipe_kernel
+        self._sections = np.ascontiguousarray(
+            np.vstack(
+                [
+                    self.length,
+                    self.pipe_id,
+                    self.pipe_od,
+                    self.hole,
+                    self.roughness,
+                    self.tj_od,
+                    self.tj_id,
+                    self.joint_length,
+                ]
+            ),
+            dtype=float,
+        )
 
     def tripping_sections(self, shoe_md: float) -> list[tuple[float, float, float, float, bool]]:
         """The annulus as surge and swab see it, surface down (a
@@ -621,9 +668,36 @@ class CirculatingSystem:
         in the same order, without building the result: the pumps' flow search calls it.
         """
         q = flow_rate
+        args = self._standpipe_args
+        if args is None or args[0] is not self.drive_pressure_drop:  # a drive set since
+            args = self._standpipe_args = (self.drive_pressure_drop, self._kernel_constants())
+        args = args[1]
+        if args:
+            # one compiled call at a rate the search has not tried: nothing kept per rate
+            return standpipe_kernel(q, rop, *args, cuttings_density, 1.0)
         string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
+
+    def _kernel_constants(self) -> tuple:
+        """:func:`standpipe_kernel`'s arguments after the ROP, up to the cuttings density;
+        empty when the kernel does not apply: a drive whose drop follows the flow (a motor's
+        callable) or surface equipment of another kind."""
+        drive = self.drive_pressure_drop
+        if type(self.surface) is not SurfaceEquipment or callable(drive):
+            return ()
+        rh = self.rheology
+        return (
+            self.mud_density,
+            rh.plastic_viscosity,
+            rh.yield_point,
+            self._sections,
+            self.surface.coefficient,
+            self.nozzle_area,
+            float(drive),
+            float(self.hole[-1]),
+            max(float(self.tvd_edges[-1]), 0.0),
+        )
 
     def _load_terms(self, q, rop, cuttings_density, transport_ratio, check):
         """What changes every call at a flow: the drive's drop [Pa] (a motor's follows its

@@ -179,6 +179,38 @@ def test_the_pumps_quick_standpipe_pressure_is_the_solved_one():
         assert system.standpipe_pressure(flow, rop=rop) == solved
 
 
+@pytest.mark.parametrize("drive", ["constant", "callable"])
+def test_the_search_standpipe_pressure_is_the_solved_one_at_any_rate(rng, drive):
+    # a constant drive drop takes the compiled standpipe_kernel, a drop that follows the flow
+    # (a motor's) the kept sums: both are the solution's sum to the last bit, at rates and
+    # ROPs spread over the pumps' range, the request's rate solved before or not
+    w, s = system()
+    if drive == "callable":
+        s.drive_pressure_drop = lambda flow: 2.0e6 * (flow / 0.04) ** 2
+    else:
+        s.drive_pressure_drop = 1.7e6
+    flows = np.concatenate([[0.0, 1e-9, w.flow_rate], rng.uniform(0.0, 0.08, 200)])
+    for flow in flows:
+        for rop in (0.0, 1e-4, 0.01, 0.05):
+            solved = s.solve(float(flow), rop=rop, check=False).standpipe_pressure
+            assert s.standpipe_pressure(float(flow), rop=rop) == solved, (flow, rop)
+    if drive == "constant":  # the compiled kernel is its plain Python
+        from drillsim.hydraulics.circulation import standpipe_kernel
+
+        rh = s.rheology
+        sections = np.vstack(
+            [s.length, s.pipe_id, s.pipe_od, s.hole, s.roughness, s.tj_od, s.tj_id, s.joint_length]
+        )
+        args = (0.031, 0.004, s.mud_density, rh.plastic_viscosity, rh.yield_point, sections)
+        args += (s.surface.coefficient, s.nozzle_area, 1.7e6, s.hole[-1], s.tvd_edges[-1])
+        assert standpipe_kernel(*args, 2600.0, 1.0) == standpipe_kernel.py_func(*args, 2600.0, 1.0)
+        assert standpipe_kernel(*args, 2600.0, 1.0) == s.standpipe_pressure(0.031, rop=0.004)
+    # a drive changed after the first call is the one the next call sums
+    s.drive_pressure_drop = 0.5e6
+    solved = s.solve(0.03, rop=0.01, check=False).standpipe_pressure
+    assert s.standpipe_pressure(0.03, rop=0.01) == solved
+
+
 def test_the_kept_friction_sums_are_the_documented_functions_bit_for_bit():
     # what a system keeps per flow rate -- the nozzles' drop and the sums of the section
     # losses -- is what the public function and numpy's sum give, to the last bit, at any rate
