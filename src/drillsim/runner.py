@@ -32,6 +32,7 @@ import pickle
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import repeat
 from pathlib import Path
 
 import yaml
@@ -196,7 +197,7 @@ def log_row(m: Measurements, truth: dict, bit_diameter: float, status: dict) -> 
         if m.rop > 0 and truth["wob"] > 0
         else 0.0
     )
-    clipped = sum(_CLIP_BITS.get(c, 0) for c in m.clipped)
+    clipped = sum(map(_CLIP_BITS.get, m.clipped, repeat(0))) if m.clipped else 0
     return (
         m.rig_state,
         m.bit_depth,
@@ -231,7 +232,7 @@ def log_row(m: Measurements, truth: dict, bit_diameter: float, status: dict) -> 
         truth["steering_ratio"],
         truth["max_wob"],
         clipped,
-        *(status.get(k, 0.0) for k in CONTROLLER_CHANNELS),
+        *map(status.get, CONTROLLER_CHANNELS, repeat(0.0)),  # status.get(k, 0.0) of each
     )
 
 
