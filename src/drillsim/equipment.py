@@ -20,7 +20,11 @@ __all__ = ["FLOW_RESOLUTION", "Drawworks", "MudPumps", "TopDrive", "stopping_dis
 FLOW_RESOLUTION = 2.0**-30
 
 
-def _warm_search(margin, near: float, q: float, tol: float, max_evals: int = 60):
+#: The warm search's budget of evaluations: twice the bisection's thirty.
+_MAX_EVALS = 60
+
+
+def _warm_search(margin, near: float, q: float, tol: float, max_evals: int = _MAX_EVALS):
     """The largest flow in ``(0, q)`` with ``margin >= 0``, to ``tol``, searched from ``near``.
 
     A bracket is widened from ``near`` (steps growing 8x from ``1e-4 q``) until the margin
@@ -185,7 +189,7 @@ class MudPumps:
     max_flow: float
     max_power: float
 
-    def limit_flow(self, flow: float, pressure_at_flow, near: float | None = None):
+    def limit_flow(self, flow: float, pressure_at_flow, near: float | None = None, search=None):
         """Flow the pumps can give [m^3/s] and whether they clipped the request.
 
         ``pressure_at_flow(q)`` is the standpipe pressure the circulating system needs at
@@ -197,6 +201,11 @@ class MudPumps:
         widened from it, closed by regula falsi (Illinois), takes a handful of evaluations
         where bisection from zero takes thirty. Without it, or when the bracket fails, the
         search is bisection over ``[0, flow]``.
+
+        ``search``, optional: that warm search done elsewhere, ``search(near, q, tol,
+        max_evals, max_pressure, max_power) -> flow or None``, with the same result (a
+        circulating system's compiled one, :meth:`~drillsim.hydraulics.CirculatingSystem.
+        flow_search`).
         """
         q = min(max(flow, 0.0), self.max_flow)
         clipped = q != flow
@@ -213,7 +222,11 @@ class MudPumps:
         if q > 0 and not fits(q):
             found = None
             if near is not None and 0.0 < near < q:
-                found = _warm_search(margin, near, q, q * FLOW_RESOLUTION)
+                tol = q * FLOW_RESOLUTION
+                if search is not None:
+                    found = search(near, q, tol, _MAX_EVALS, p_max, w_max)
+                else:
+                    found = _warm_search(margin, near, q, tol, _MAX_EVALS)
             if found is None:  # thirty halvings of [0, q]: a resolution of q 2^-30
                 lo, hi = 0.0, q
                 for _ in range(30):

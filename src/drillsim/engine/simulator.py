@@ -495,6 +495,7 @@ class Simulator:
                 req,
                 lambda q: self.circulation.standpipe_pressure(q, rop=self.rop),
                 near=self.flow,
+                search=self.circulation.flow_search(self.rop),
             )
             circ = self.circulation.solve(flow, rop=self.rop, check=False)
             st.clipped.append("flow")

@@ -323,8 +323,19 @@ def circulation_sums_kernel(
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def standpipe_kernel(
-    q, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
-    tvd_bit, cuttings_density, transport_ratio
+    q,
+    rop,
+    rho,
+    eta,
+    tau0,
+    sections,
+    surface_coefficient,
+    nozzle_area,
+    drive,
+    hole_bit,
+    tvd_bit,
+    cuttings_density,
+    transport_ratio,
 ):  # pragma: no cover - compiled
     """The standpipe pressure [Pa] at flow ``q`` [m^3/s] and ROP ``rop`` [m/s], term by term
     in :attr:`CirculationResult.standpipe_pressure`'s order, for a constant drive drop
@@ -348,6 +359,98 @@ def standpipe_kernel(
         phi = made / (made + transport_ratio * q) if made > 0 else 0.0
     cut = phi * (cuttings_density - rho) * G * tvd_bit
     return string + tj_in + annulus + tj_out + surface + drive + bit + cut
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def flow_search_kernel(
+    near,
+    q,
+    tol,
+    max_evals,
+    max_pressure,
+    max_power,
+    rop,
+    rho,
+    eta,
+    tau0,
+    sections,
+    surface_coefficient,
+    nozzle_area,
+    drive,
+    hole_bit,
+    tvd_bit,
+    cuttings_density,
+    transport_ratio,
+):  # pragma: no cover - compiled
+    """:func:`drillsim.equipment._warm_search` of the pumps' margin on this system's
+    :func:`standpipe_kernel`, compiled: the largest flow in ``(0, q)`` [m^3/s] whose standpipe
+    pressure fits ``max_pressure`` [Pa] and ``max_power`` [W], to ``tol`` [m^3/s], searched
+    from ``near`` [m^3/s]; -1.0 where the search gives up (the caller bisects). The same
+    steps in the same order as the reference search (tested equal to the last bit)."""
+    evals = 1
+    x = near
+    p = standpipe_kernel(
+        x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
+        tvd_bit, cuttings_density, transport_ratio,
+    )  # fmt: skip
+    g_near = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+    d = 1e-4 * q
+    lo, g_lo, hi, g_hi = 0.0, 0.0, 0.0, 0.0
+    if g_near >= 0.0:
+        lo, g_lo = near, g_near
+        while True:
+            x = min(lo + d, q)
+            p = standpipe_kernel(
+                x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive,
+                hole_bit, tvd_bit, cuttings_density, transport_ratio,
+            )  # fmt: skip
+            g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+            evals += 1
+            if g < 0.0:
+                hi, g_hi = x, g
+                break
+            if x >= q or evals > max_evals:
+                return -1.0
+            lo, g_lo, d = x, g, 8.0 * d
+    else:
+        hi, g_hi = near, g_near
+        while True:
+            x = max(hi - d, 0.0)
+            p = standpipe_kernel(
+                x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive,
+                hole_bit, tvd_bit, cuttings_density, transport_ratio,
+            )  # fmt: skip
+            g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+            evals += 1
+            if g >= 0.0:
+                lo, g_lo = x, g
+                break
+            if x <= 0.0 or evals > max_evals:
+                return -1.0
+            hi, g_hi, d = x, g, 8.0 * d
+    side = 0
+    while hi - lo > tol:
+        if evals > max_evals:
+            return -1.0
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)
+        p = standpipe_kernel(
+            x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
+            tvd_bit, cuttings_density, transport_ratio,
+        )  # fmt: skip
+        g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+        evals += 1
+        if g >= 0.0:
+            lo, g_lo = x, g
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+        else:
+            hi, g_hi = x, g
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+    return lo
 
 
 @dataclass(frozen=True, eq=False)
@@ -678,6 +781,31 @@ class CirculatingSystem:
         string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
+
+    def flow_search(self, rop: float = 0.0, cuttings_density: float = 2600.0):
+        """The pumps' warm flow search on this system, compiled, or None where
+        :func:`standpipe_kernel` does not apply (a drive drop that follows the flow).
+
+        A callable ``search(near, q, tol, max_evals, max_pressure, max_power)`` for
+        :meth:`drillsim.equipment.MudPumps.limit_flow`: the largest flow [m^3/s] in ``(0, q)``
+        that fits, or None where the search gives up -- what the reference search gives with
+        ``standpipe_pressure(x, rop=rop)`` as the pressure, to the last bit (tested).
+        """
+        args = self._standpipe_args
+        if args is None or args[0] is not self.drive_pressure_drop:
+            args = self._standpipe_args = (self.drive_pressure_drop, self._kernel_constants())
+        consts = args[1]
+        if not consts:
+            return None
+
+        def search(near, q, tol, max_evals, max_pressure, max_power):
+            found = flow_search_kernel(
+                near, q, tol, max_evals, max_pressure, max_power, rop, *consts,
+                cuttings_density, 1.0,
+            )  # fmt: skip
+            return None if found < 0.0 else found
+
+        return search
 
     def _kernel_constants(self) -> tuple:
         """:func:`standpipe_kernel`'s arguments after the ROP, up to the cuttings density;

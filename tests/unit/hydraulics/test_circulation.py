@@ -211,6 +211,48 @@ def test_the_search_standpipe_pressure_is_the_solved_one_at_any_rate(rng, drive)
     assert s.standpipe_pressure(0.03, rop=0.01) == solved
 
 
+def test_the_compiled_flow_search_is_the_pumps_own_to_the_bit(rng):
+    # pumps limited by pressure or by power, the search started below, above or at the
+    # answer, far from it or near: the system's compiled search gives the flow the pumps'
+    # reference search gives on its standpipe pressure, to the last bit
+    from drillsim.equipment import MudPumps
+    from drillsim.hydraulics.circulation import flow_search_kernel
+
+    w, s = system()
+    s.drive_pressure_drop = 1.7e6
+    at = s.standpipe_pressure(0.03, rop=0.01)
+    cases = 0
+    for _ in range(150):
+        rop = float(rng.choice([0.0, 1e-3, 0.01]))
+        p_max = at * float(rng.uniform(0.5, 1.3))
+        w_max = p_max * 0.03 * float(rng.uniform(0.6, 2.0))
+        pumps = MudPumps(max_pressure=p_max, max_flow=0.06, max_power=w_max)
+        req = float(rng.uniform(0.02, 0.06))
+        near = float(rng.choice([rng.uniform(0.001, req), req * (1 - 1e-5)]))
+
+        def pressure(x, rop=rop):
+            return s.standpipe_pressure(x, rop=rop)
+
+        reference = pumps.limit_flow(req, pressure, near=near)
+        compiled = pumps.limit_flow(req, pressure, near=near, search=s.flow_search(rop))
+        assert compiled == reference, (req, near, p_max, w_max, rop)
+        cases += reference[1]
+    assert cases > 50  # most cases clip the request: the searches ran
+    # the compiled search is its plain Python, and gives up as a budget of one tells it to
+    rh = s.rheology
+    sections = np.vstack(
+        [s.length, s.pipe_id, s.pipe_od, s.hole, s.roughness, s.tj_od, s.tj_id, s.joint_length]
+    )
+    consts = (s.mud_density, rh.plastic_viscosity, rh.yield_point, sections)
+    consts += (s.surface.coefficient, s.nozzle_area, 1.7e6, s.hole[-1], s.tvd_edges[-1], 2600.0)
+    args = (0.01, 0.05, 0.05 * 2.0**-30, 60, at, at * 0.04, 0.01, *consts, 1.0)
+    assert flow_search_kernel(*args) == flow_search_kernel.py_func(*args) > 0.0
+    assert flow_search_kernel(0.01, 0.05, 0.05 * 2.0**-30, 1, *args[4:]) == -1.0
+    # a drive drop that follows the flow has no compiled search
+    s.drive_pressure_drop = lambda flow: 2.0e6 * (flow / 0.04) ** 2
+    assert s.flow_search(0.01) is None
+
+
 def test_the_kept_friction_sums_are_the_documented_functions_bit_for_bit():
     # what a system keeps per flow rate -- the nozzles' drop and the sums of the section
     # losses -- is what the public function and numpy's sum give, to the last bit, at any rate
