@@ -361,50 +361,33 @@ def standpipe_kernel(
     return string + tj_in + annulus + tj_out + surface + drive + bit + cut
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _pump_margin(x, max_pressure, max_power, rop, system):  # pragma: no cover - compiled
+    """The pressure left under the pumps' tighter limit at flow ``x`` [Pa]: >= 0 where it
+    fits (``margin`` of :meth:`drillsim.equipment.MudPumps.limit_flow`)."""
+    p = standpipe_kernel(x, rop, *system)
+    return (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def flow_search_kernel(
-    near,
-    q,
-    tol,
-    max_evals,
-    max_pressure,
-    max_power,
-    rop,
-    rho,
-    eta,
-    tau0,
-    sections,
-    surface_coefficient,
-    nozzle_area,
-    drive,
-    hole_bit,
-    tvd_bit,
-    cuttings_density,
-    transport_ratio,
+    near, q, tol, max_evals, max_pressure, max_power, rop, system
 ):  # pragma: no cover - compiled
     """:func:`drillsim.equipment._warm_search` of the pumps' margin on this system's
     :func:`standpipe_kernel`, compiled: the largest flow in ``(0, q)`` [m^3/s] whose standpipe
     pressure fits ``max_pressure`` [Pa] and ``max_power`` [W], to ``tol`` [m^3/s], searched
-    from ``near`` [m^3/s]; -1.0 where the search gives up (the caller bisects). The same
-    steps in the same order as the reference search (tested equal to the last bit)."""
+    from ``near`` [m^3/s]; -1.0 where the search gives up (the caller bisects). ``system``:
+    :func:`standpipe_kernel`'s arguments after the ROP, as a tuple. The same steps in the
+    same order as the reference search (tested equal to the last bit)."""
     evals = 1
-    x = near
-    p = standpipe_kernel(
-        x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
-        tvd_bit, cuttings_density, transport_ratio,
-    )  # fmt: skip
-    g_near = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+    g_near = _pump_margin(near, max_pressure, max_power, rop, system)
     d = 1e-4 * q
     lo, g_lo, hi, g_hi = 0.0, 0.0, 0.0, 0.0
     if g_near >= 0.0:
         lo, g_lo = near, g_near
         while True:
             x = min(lo + d, q)
-            p = standpipe_kernel(
-                x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive,
-                hole_bit, tvd_bit, cuttings_density, transport_ratio,
-            )  # fmt: skip
-            g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+            g = _pump_margin(x, max_pressure, max_power, rop, system)
             evals += 1
             if g < 0.0:
                 hi, g_hi = x, g
@@ -416,11 +399,7 @@ def flow_search_kernel(
         hi, g_hi = near, g_near
         while True:
             x = max(hi - d, 0.0)
-            p = standpipe_kernel(
-                x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive,
-                hole_bit, tvd_bit, cuttings_density, transport_ratio,
-            )  # fmt: skip
-            g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+            g = _pump_margin(x, max_pressure, max_power, rop, system)
             evals += 1
             if g >= 0.0:
                 lo, g_lo = x, g
@@ -434,11 +413,7 @@ def flow_search_kernel(
             return -1.0
         x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
         x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)
-        p = standpipe_kernel(
-            x, rop, rho, eta, tau0, sections, surface_coefficient, nozzle_area, drive, hole_bit,
-            tvd_bit, cuttings_density, transport_ratio,
-        )  # fmt: skip
-        g = (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
+        g = _pump_margin(x, max_pressure, max_power, rop, system)
         evals += 1
         if g >= 0.0:
             lo, g_lo = x, g
@@ -798,11 +773,12 @@ class CirculatingSystem:
         if not consts:
             return None
 
+        system = (*consts, float(cuttings_density), 1.0)
+
         def search(near, q, tol, max_evals, max_pressure, max_power):
             found = flow_search_kernel(
-                near, q, tol, max_evals, max_pressure, max_power, rop, *consts,
-                cuttings_density, 1.0,
-            )  # fmt: skip
+                near, q, tol, max_evals, max_pressure, max_power, rop, system
+            )
             return None if found < 0.0 else found
 
         return search

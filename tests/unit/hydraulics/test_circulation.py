@@ -218,7 +218,7 @@ def test_the_compiled_flow_search_is_the_pumps_own_to_the_bit(rng):
     from drillsim.equipment import MudPumps
     from drillsim.hydraulics.circulation import flow_search_kernel
 
-    w, s = system()
+    _, s = system()
     s.drive_pressure_drop = 1.7e6
     at = s.standpipe_pressure(0.03, rop=0.01)
     cases = 0
@@ -245,7 +245,7 @@ def test_the_compiled_flow_search_is_the_pumps_own_to_the_bit(rng):
     )
     consts = (s.mud_density, rh.plastic_viscosity, rh.yield_point, sections)
     consts += (s.surface.coefficient, s.nozzle_area, 1.7e6, s.hole[-1], s.tvd_edges[-1], 2600.0)
-    args = (0.01, 0.05, 0.05 * 2.0**-30, 60, at, at * 0.04, 0.01, *consts, 1.0)
+    args = (0.01, 0.05, 0.05 * 2.0**-30, 60, at, at * 0.04, 0.01, (*consts, 1.0))
     assert flow_search_kernel(*args) == flow_search_kernel.py_func(*args) > 0.0
     assert flow_search_kernel(0.01, 0.05, 0.05 * 2.0**-30, 1, *args[4:]) == -1.0
     # a drive drop that follows the flow has no compiled search
