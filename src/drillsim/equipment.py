@@ -7,6 +7,7 @@ the request, so the engine can log it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from drillsim._validate import as_scalar
@@ -189,7 +190,13 @@ class MudPumps:
     max_flow: float
     max_power: float
 
-    def limit_flow(self, flow: float, pressure_at_flow, near: float | None = None, search=None):
+    def limit_flow(
+        self,
+        flow: float,
+        pressure_at_flow: Callable[[float], float],
+        near: float | None = None,
+        search: Callable | None = None,
+    ):
         """Flow the pumps can give [m^3/s] and whether they clipped the request.
 
         ``pressure_at_flow(q)`` is the standpipe pressure the circulating system needs at
