@@ -752,7 +752,8 @@ class CirculatingSystem:
         args = args[1]
         if args:
             # one compiled call at a rate the search has not tried: nothing kept per rate
-            return standpipe_kernel(q, rop, *args, cuttings_density, 1.0)
+            # floats: an int would compile the kernel again for its type
+            return standpipe_kernel(float(q), float(rop), *args, float(cuttings_density), 1.0)
         string, tj_in_sum, annulus, tj_out_sum, surface, bit = self._friction_at(q)
         drive, _, cut = self._load_terms(q, rop, cuttings_density, 1.0, False)
         return string + tj_in_sum + annulus + tj_out_sum + surface + drive + bit + cut
@@ -774,11 +775,13 @@ class CirculatingSystem:
             return None
 
         system = (*consts, float(cuttings_density), 1.0)
+        rop = float(rop)
 
         def search(near, q, tol, max_evals, max_pressure, max_power):
             found = flow_search_kernel(
-                near, q, tol, max_evals, max_pressure, max_power, rop, system
-            )
+                float(near), float(q), float(tol), int(max_evals), float(max_pressure),
+                float(max_power), rop, system,
+            )  # fmt: skip
             return None if found < 0.0 else found
 
         return search
