@@ -97,3 +97,29 @@ def test_a_start_near_the_answer_takes_a_handful_of_evaluations():
     p, calls = counted(smooth)
     PUMPS.limit_flow(0.05, p)
     assert warm <= 10 < len(calls)
+
+
+def test_a_search_given_replaces_the_warm_search_and_falls_back_to_the_bisection():
+    # limit_flow's search= is asked with the start, the request, the resolution, the budget
+    # and the pumps' two limits; its flow is the answer, and a search that gives up (None)
+    # leaves the bisection to find it. A request that fits, or no start, never asks it
+    asked = []
+
+    def search(near, q, tol, max_evals, max_pressure, max_power):
+        asked.append((near, q, tol, max_evals, max_pressure, max_power))
+        return 0.0321
+
+    assert PUMPS.limit_flow(0.05, smooth, near=0.03, search=search) == (0.0321, True)
+    ((near, q, tol, budget, p_max, w_max),) = asked
+    assert (near, q, tol) == (0.03, 0.05, 0.05 * FLOW_RESOLUTION)
+    assert budget >= 30 and (p_max, w_max) == (PUMPS.max_pressure, PUMPS.max_power)
+    asked.clear()
+    assert PUMPS.limit_flow(0.02, smooth, near=0.01, search=search) == (0.02, False)
+    assert PUMPS.limit_flow(0.05, smooth, search=search) == PUMPS.limit_flow(0.05, smooth)
+    assert not asked
+
+    def gives_up(*args):
+        return None
+
+    q, clipped = PUMPS.limit_flow(0.05, smooth, near=0.03, search=gives_up)
+    assert clipped and q == bisection(PUMPS, 0.05, smooth)
