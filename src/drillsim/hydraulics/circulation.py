@@ -339,12 +339,17 @@ def standpipe_kernel(
 ):  # pragma: no cover - compiled
     """The standpipe pressure [Pa] at flow ``q`` [m^3/s] and ROP ``rop`` [m/s], term by term
     in :attr:`CirculationResult.standpipe_pressure`'s order, for a constant drive drop
-    ``drive`` [Pa]. ``sections``: the system's eight section arrays stacked in
+    ``drive`` [Pa]. The mud: density ``rho`` [kg/m^3], plastic viscosity ``eta`` [Pa.s] and
+    yield point ``tau0`` [Pa]. ``sections``: the system's eight section arrays stacked in
     :func:`circulation_kernel`'s order (length, pipe ID, pipe OD, hole, roughness, tool-joint
-    OD and ID, joint length). Each term is the arithmetic of the float helper it replaces
-    (:class:`SurfaceEquipment`, :func:`_nozzle_drop`, :func:`_cuttings_phi`,
-    :func:`_cuttings_head`), so the sum is ``solve(q, rop=rop, check=False)``'s to the last
-    bit (tested): what the pumps' flow search evaluates at every rate it tries."""
+    OD and ID, joint length [m]). The surface lines' ``surface_coefficient`` [1/m^4], the
+    nozzles' total flow area ``nozzle_area`` [m^2], the hole's diameter at the bit
+    ``hole_bit`` [m] and the bit's TVD ``tvd_bit`` [m], the cuttings' density
+    ``cuttings_density`` [kg/m^3] and their ``transport_ratio`` [-]. Each term is the
+    arithmetic of the float helper it replaces (:class:`SurfaceEquipment`,
+    :func:`_nozzle_drop`, :func:`_cuttings_phi`, :func:`_cuttings_head`), so the sum is
+    ``solve(q, rop=rop, check=False)``'s to the last bit (tested): what the pumps' flow
+    search evaluates at every rate it tries."""
     string, tj_in, annulus, tj_out = loss_sums(
         circulation_kernel(
             q, rho, eta, tau0, sections[0], sections[1], sections[2], sections[3],
@@ -628,20 +633,20 @@ class CirculatingSystem:
                 f"at md {mid[k]:.1f} m: no annulus to circulate through"
             )
         # the sections in circulation_kernel's order, one array for standpipe_kernel
-        self._sections = np.ascontiguousarray(
-            np.vstack(
-                [
-                    self.length,
-                    self.pipe_id,
-                    self.pipe_od,
-                    self.hole,
-                    self.roughness,
-                    self.tj_od,
-                    self.tj_id,
-                    self.joint_length,
-                ]
-            ),
-            dtype=float,
+        self._sections = np.ascontiguousarray(np.vstack(self._section_arrays()), dtype=float)
+
+    def _section_arrays(self) -> tuple:
+        """The sections' arrays in :func:`circulation_kernel`'s order: length [m], pipe ID,
+        pipe OD, hole [m], roughness [m], tool-joint OD and ID [m], joint length [m]."""
+        return (
+            self.length,
+            self.pipe_id,
+            self.pipe_od,
+            self.hole,
+            self.roughness,
+            self.tj_od,
+            self.tj_id,
+            self.joint_length,
         )
 
     def tripping_sections(self, shoe_md: float) -> list[tuple[float, float, float, float, bool]]:
@@ -666,20 +671,7 @@ class CirculatingSystem:
     def _kernel_args(self, q: float) -> tuple:
         """:func:`circulation_kernel`'s arguments at flow ``q``."""
         rh = self.rheology
-        return (
-            q,
-            self.mud_density,
-            rh.plastic_viscosity,
-            rh.yield_point,
-            self.length,
-            self.pipe_id,
-            self.pipe_od,
-            self.hole,
-            self.roughness,
-            self.tj_od,
-            self.tj_id,
-            self.joint_length,
-        )
+        return (q, self.mud_density, rh.plastic_viscosity, rh.yield_point, *self._section_arrays())
 
     def _friction_at(self, q: float, out=None):
         """The sums of the kernel's losses at flow ``q``, the surface equipment's and the
@@ -746,10 +738,7 @@ class CirculatingSystem:
         in the same order, without building the result: the pumps' flow search calls it.
         """
         q = flow_rate
-        args = self._standpipe_args
-        if args is None or args[0] is not self.drive_pressure_drop:  # a drive set since
-            args = self._standpipe_args = (self.drive_pressure_drop, self._kernel_constants())
-        args = args[1]
+        args = self._kernel_constants()
         if args:
             # one compiled call at a rate the search has not tried: nothing kept per rate
             # floats: an int would compile the kernel again for its type
@@ -767,10 +756,7 @@ class CirculatingSystem:
         that fits, or None where the search gives up -- what the reference search gives with
         ``standpipe_pressure(x, rop=rop)`` as the pressure, to the last bit (tested).
         """
-        args = self._standpipe_args
-        if args is None or args[0] is not self.drive_pressure_drop:
-            args = self._standpipe_args = (self.drive_pressure_drop, self._kernel_constants())
-        consts = args[1]
+        consts = self._kernel_constants()
         if not consts:
             return None
 
@@ -789,22 +775,28 @@ class CirculatingSystem:
     def _kernel_constants(self) -> tuple:
         """:func:`standpipe_kernel`'s arguments after the ROP, up to the cuttings density;
         empty when the kernel does not apply: a drive whose drop follows the flow (a motor's
-        callable) or surface equipment of another kind."""
+        callable) or surface equipment of another kind. Taken once, and again when
+        ``drive_pressure_drop`` has been set since."""
         drive = self.drive_pressure_drop
-        if type(self.surface) is not SurfaceEquipment or callable(drive):
-            return ()
-        rh = self.rheology
-        return (
-            self.mud_density,
-            rh.plastic_viscosity,
-            rh.yield_point,
-            self._sections,
-            self.surface.coefficient,
-            self.nozzle_area,
-            float(drive),
-            float(self.hole[-1]),
-            max(float(self.tvd_edges[-1]), 0.0),
-        )
+        kept = self._standpipe_args
+        if kept is not None and kept[0] is drive:
+            return kept[1]
+        consts = ()
+        if type(self.surface) is SurfaceEquipment and not callable(drive):
+            rh = self.rheology
+            consts = (
+                self.mud_density,
+                rh.plastic_viscosity,
+                rh.yield_point,
+                self._sections,
+                self.surface.coefficient,
+                self.nozzle_area,
+                float(drive),
+                float(self.hole[-1]),
+                max(float(self.tvd_edges[-1]), 0.0),
+            )
+        self._standpipe_args = (drive, consts)
+        return consts
 
     def _load_terms(self, q, rop, cuttings_density, transport_ratio, check):
         """What changes every call at a flow: the drive's drop [Pa] (a motor's follows its

@@ -404,7 +404,8 @@ class Survey:
         ds = self.md[k + 1] - self.md[k]
         f = np.where(ds > 0, (q - self.md[k]) / np.where(ds > 0, ds, 1.0), 0.0)
         # the tangents and doglegs of the courses asked for only, not of every station (a
-        # growing hole's survey has thousands; elementwise, the same numbers)
+        # growing hole's survey has thousands; elementwise, the same numbers as tangent() of
+        # every station and the dogleg property, dls x course length / 30)
         t1 = tangent(self.inc[k], self.azi[k])
         t2 = tangent(self.inc[k + 1], self.azi[k + 1])
         beta = np.radians(self.dls[k + 1] * (self.md[k + 1] - self.md[k]) / 30.0)
