@@ -38,6 +38,7 @@ its reason, is recorded in the run store as an ``opcua`` event, and the run goes
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import math
 import time
@@ -373,6 +374,16 @@ class RigServer:
             task.cancel()
         if self.session is None and self.runner.summary is None and self.runner.writer is not None:
             self.runner.finish("finished" if self.runner.done else "stopped")
+        # asyncua's server clock writes CurrentTime once a second, and its stop waits for the
+        # clock's next tick, up to a second. Cancelled here and handed back as none, the server
+        # stops at once; an asyncua without the attribute waits for the tick as before
+        internal = self.server.iserver
+        clock = getattr(internal, "time_task", None)
+        if clock is not None:
+            clock.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await clock
+            internal.time_task = None
         await self.server.stop()
 
     def _on_frame(self, frame) -> None:
