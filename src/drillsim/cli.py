@@ -8,14 +8,18 @@ from pathlib import Path
 import numpy as np
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from drillsim import units
 from drillsim.units import STANDARD_GRAVITY as G
 
+# the help texts are read as Markdown, not rich markup: a unit in brackets ("[rev/min]") is shown,
+# not read as a style tag, and a paragraph's line breaks are the terminal's to make
 app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
+    rich_markup_mode="markdown",
     help="drillsim: automated directional drilling -- well geometry, string loads, simulation.",
 )
 console = Console()
@@ -82,7 +86,7 @@ def analyse(
     w = _well_or_exit(scenario)
     s = w.plan.survey
     sysu = unit_system
-    console.rule(f"[bold]drillsim -- well '{w.name}'")
+    console.rule(f"[bold]drillsim -- well '{escape(w.name)}'")
     console.print(
         f"{len(w.plan.targets)} targets, DLS limit {w.dls_max:g} deg/30 m, TD "
         f"{_fmt(w.plan.total_depth, 'length', sysu)} {_u('length', sysu)} MD, "
@@ -184,8 +188,8 @@ def loads(
     sysu = unit_system
     f, tq, ln = _u("force", sysu), _u("torque", sysu), _u("length", sysu)
     console.rule(
-        f"[bold]String loads of '{w.name}', bit at {_fmt(res.bit_depth, 'length', sysu)} {ln}, "
-        f"{mode}, design factor {design_factor:g}"
+        f"[bold]String loads of '{escape(w.name)}', bit at "
+        f"{_fmt(res.bit_depth, 'length', sysu)} {ln}, {mode}, design factor {design_factor:g}"
     )
     t = Table()
     for c in (
@@ -306,7 +310,7 @@ def bit(
     ccs = confined_compressive_strength(rock.ucs, rock.friction_angle, dp)
     sysu = unit_system
     bit_in = units.from_si(w.bit_diameter, "diameter", "in")
-    console.rule(f"[bold]{bit_in:g} in PDC bit in {rock.name} ({w.name})")
+    console.rule(f"[bold]{bit_in:g} in PDC bit in {escape(rock.name)} ({escape(w.name)})")
     console.print(
         f"UCS {_fmt(rock.ucs, 'stress', sysu)} {_u('stress', sysu)}, friction angle "
         f"{rock.friction_angle:g} deg, differential pressure {_fmt(dp, 'pressure', sysu)} "
@@ -401,7 +405,7 @@ def hydraulics(
     )
     res = system.solve(q, rop=rop_ms, cuttings_density=w.cuttings_density)
     rh = w.bingham
-    console.rule(f"[bold]Hydraulics of '{w.name}' at TD")
+    console.rule(f"[bold]Hydraulics of '{escape(w.name)}' at TD")
     console.print(
         f"flow {_fmt(q, 'flow_rate', sysu)} {_u('flow_rate', sysu)}, mud "
         f"{_fmt(w.mud_density, 'density', sysu, 2)} {_u('density', sysu)}, PV "
@@ -459,7 +463,7 @@ def hydraulics(
                 max_flow=min(pumps.max_flow, 0.2),
             )
         except ValueError as exc:
-            opt.add_row(criterion, "--", "--", "--", str(exc))
+            opt.add_row(criterion, "--", "--", "--", escape(str(exc)))
             continue
         opt.add_row(
             f"hydraulic {criterion}" if criterion == "power" else "jet impact",
@@ -788,7 +792,7 @@ def survey(
             else read_survey_csv(path, md_unit=md_unit)
         )
     except ValueError as exc:
-        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
+        console.print(f"[red]error:[/red] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(2) from None
     console.print(_survey_table(sv.name, sv, unit_system))
 
@@ -861,7 +865,7 @@ def calibrate(
     except ValueError as exc:
         _exit_with(exc)
     output.mkdir(parents=True, exist_ok=True)
-    table = Table(title=f"Calibration of {sc.name} on {log_path.name}")
+    table = Table(title=escape(f"Calibration of {sc.name} on {log_path.name}"))
     for col in ("estimate", "value", "std. error", "unit", "verdict"):
         table.add_column(col, overflow="fold")
     for e in cal.estimates.values():
@@ -898,7 +902,7 @@ def replay(
         _exit_with(exc)
     output.mkdir(parents=True, exist_ok=True)
     summary = res.summary()
-    table = Table(title=f"Replay of {log_path.name} on {sc.name}: measured - modelled")
+    table = Table(title=escape(f"Replay of {log_path.name} on {sc.name}: measured - modelled"))
     for col in ("channel", "points", "mean measured", "mean residual", "residual std"):
         table.add_column(col, justify="right" if col != "channel" else "left")
     for _, r in summary.iterrows():
@@ -930,7 +934,11 @@ def convert(
     console.print(f"{quantity} = {out:.6g} {to}")
 
 
-scenario_app = typer.Typer(help="Scenarios: list, show, validate, schema.", no_args_is_help=True)
+scenario_app = typer.Typer(
+    help="Scenarios: list, show, validate, schema.",
+    no_args_is_help=True,
+    rich_markup_mode="markdown",
+)
 app.add_typer(scenario_app, name="scenario")
 
 
@@ -943,7 +951,7 @@ def scenario_list() -> None:
     t.add_column("name")
     t.add_column("description")
     for name in builtin_names():
-        t.add_row(name, load_scenario(name).description)
+        t.add_row(name, escape(load_scenario(name).description))
     console.print(t)
 
 
@@ -955,7 +963,7 @@ def scenario_show(name: str = typer.Argument(..., help="A built-in scenario.")) 
     try:
         typer.echo(scenario_yaml(name), nl=False)
     except ScenarioError as exc:
-        console.print(f"[red]error:[/red] {exc}", soft_wrap=True)
+        console.print(f"[red]error:[/red] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(2) from None
 
 
@@ -994,7 +1002,9 @@ def scenario_from_witsml_command(
         sc = load_scenario(data)
         assemble(sc)
     except (ScenarioError, ValueError) as exc:
-        console.print(f"[red]the scenario from {folder} does not validate: {exc}")
+        console.print(
+            f"[red]the scenario from {escape(str(folder))} does not validate: {escape(str(exc))}"
+        )
         raise typer.Exit(1) from None
     text = yaml.safe_dump(sc.model_dump(mode="json"), sort_keys=False)
     header = "".join(f"# {n}\n" for n in [f"from WITSML: {folder}", *notes])
@@ -1035,7 +1045,9 @@ def _load_or_exit(source: str):
         return load_scenario(source)
     except ScenarioError as exc:
         err = Console(stderr=True)
-        err.print(f"[red]{len(exc.errors)} error(s) in {exc.source}:[/red]", soft_wrap=True)
+        err.print(
+            f"[red]{len(exc.errors)} error(s) in {escape(str(exc.source))}:[/red]", soft_wrap=True
+        )
         for path, msg in exc.errors:
             err.print(f"  {path}: {msg}", soft_wrap=True, markup=False)
         raise typer.Exit(2) from None
@@ -1118,7 +1130,7 @@ def run(
         rs.close()
         rs.require_writable()
     except StoreError as exc:
-        console.print(f"[red]{exc}")
+        console.print(f"[red]{escape(str(exc))}")
         raise typer.Exit(2) from None
     with Progress(
         TextColumn("[bold]{task.description}"),
@@ -1204,8 +1216,8 @@ def run(
         except (StoreError, sqlite3.Error) as exc:
             bar.stop()
             console.print(
-                f"[red]the run store in {store} failed: {exc}. What was committed before it is "
-                "kept ('drillsim runs' lists the run)."
+                f"[red]the run store in {escape(str(store))} failed: {escape(str(exc))}. What was "
+                "committed before it is kept ('drillsim runs' lists the run)."
             )
             raise typer.Exit(1) from None
         finally:
@@ -1229,7 +1241,7 @@ def run(
             _interrupted(store, f"the exports of run {result.run_id} (the run itself finished)")
         rs.close()
         summ["outputs"] = str(out)
-    t = Table(title=f"Run {result.run_id}: {sc.name}")
+    t = Table(title=escape(f"Run {result.run_id}: {sc.name}"))
     t.add_column("figure")
     t.add_column("value", justify="right")
     for k in (
@@ -1248,7 +1260,7 @@ def run(
     ):
         t.add_row(k, str(summ[k]))
     for tg in summ["targets"]:
-        t.add_row(f"miss distance {tg['name']} [m]", f"{tg['miss_distance_m']:.2f}")
+        t.add_row(escape(f"miss distance {tg['name']} [m]"), f"{tg['miss_distance_m']:.2f}")
     console.print(t)
     if exports:
         console.print(f"log, survey and report in {summ['outputs']}")
@@ -1292,7 +1304,10 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
     try:
         from drillsim.opcua import RigServer
     except ImportError as exc:
-        console.print(f"[red]the OPC UA server needs: pip install 'drillsim[opcua]' ({exc.name})")
+        console.print(
+            f"[red]the OPC UA server needs: pip install {escape(repr('drillsim[opcua]'))} "
+            f"({escape(str(exc.name))})"
+        )
         raise typer.Exit(2) from None
     sc = _load_or_exit(scenario)
     _well_or_exit(sc)
@@ -1364,7 +1379,7 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
     except KeyboardInterrupt:
         pass
     except OSError as exc:
-        console.print(f"[red]cannot serve OPC UA on {url}: {exc.strerror or exc}")
+        console.print(f"[red]{escape(f'cannot serve OPC UA on {url}: {exc.strerror or exc}')}")
         raise typer.Exit(2) from None
     console.print(
         f"run {rig.runner.writer.run_id}: {(rig.runner.summary or {}).get('final_md_m')} m"
@@ -1400,7 +1415,7 @@ def control(
             drive(url, driller, user=user, password=password, steering=steering, progress=progress)
         )
     except (OSError, LookupError, TimeoutError) as exc:
-        console.print(f"[red]{url}: {exc}")
+        console.print(f"[red]{escape(f'{url}: {exc}')}")
         raise typer.Exit(2) from None
     for k in ("td_reached", "final_md_m", "average_rop_m_per_h"):
         console.print(f"{k}: {summary.get(k)}")
@@ -1476,7 +1491,8 @@ def serve(
         from drillsim.display.session import LiveSession, ReplaySession
     except ImportError as exc:
         console.print(
-            f"[red]the display needs its extra: pip install 'drillsim[display]' ({exc.name})"
+            f"[red]the display needs its extra: pip install {escape(repr('drillsim[display]'))} "
+            f"({escape(str(exc.name))})"
         )
         raise typer.Exit(2) from None
     if host not in _LOOPBACK and not token:
@@ -1649,7 +1665,7 @@ def runs(
             )
         )
         return
-    t = Table(title=f"Runs in {store}")
+    t = Table(title=escape(f"Runs in {store}"))
     for c in ("id", "scenario", "state", "started (UTC)", "simulated [h]", "samples", "seed"):
         t.add_column(c)
     for r in rows:

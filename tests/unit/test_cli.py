@@ -196,3 +196,39 @@ def test_hydraulics_gives_the_bits_power_impact_and_optimum_nozzles():
     res = runner.invoke(app, ["hydraulics", "short"])
     assert res.exit_code == 0, res.output
     assert "HSI" in res.output and "jet impact" in res.output and "3 x" in res.output
+
+
+def _words(output: str) -> str:
+    """The printed text as one line of words, without rich's box drawing."""
+    import re
+
+    return " ".join(re.sub("[\u2500-\u257f]", " ", output).split())
+
+
+def test_help_shows_the_units_in_brackets():
+    # the help is not read as rich markup: "[rev/min]" is the option's unit, not a style tag
+    res = runner.invoke(app, ["hydraulics", "--help"])
+    assert res.exit_code == 0
+    assert "Rotary speed [rev/min]" in _words(res.output)
+    res = runner.invoke(app, ["--help"])  # the command list: each first paragraph reflowed
+    assert "against the pipe's yield over a design factor" in _words(res.output)
+
+
+@pytest.mark.parametrize(
+    ("module", "args", "command"),
+    [
+        (
+            "drillsim.opcua",
+            ["--opcua", "opc.tcp://127.0.0.1:4840", "--no-display"],
+            "pip install 'drillsim[opcua]'",
+        ),
+        ("uvicorn", [], "pip install 'drillsim[display]'"),
+    ],
+)
+def test_a_missing_extra_names_its_install_command(monkeypatch, tmp_path, module, args, command):
+    import sys
+
+    monkeypatch.setitem(sys.modules, module, None)  # the extra not installed: its import fails
+    res = runner.invoke(app, ["serve", "short", "--store", str(tmp_path), *args])
+    assert res.exit_code == 2
+    assert command in _words(res.output)
