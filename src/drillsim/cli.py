@@ -1666,14 +1666,16 @@ def runs(
         )
         return
     t = Table(title=escape(f"Runs in {store}"))
-    for c in ("id", "scenario", "state", "started (UTC)", "simulated [h]", "samples", "seed"):
-        t.add_column(c)
+    # "(h)", not "[h]": the table reads its text as rich markup. The start to the minute and
+    # a short header for the simulated time keep the seven columns whole in 80 columns
+    for c in ("id", "scenario", "state", "started (UTC)", "sim. (h)", "samples", "seed"):
+        t.add_column(c, no_wrap=c == "started (UTC)")
     for r in rows:
         t.add_row(
             str(r["run_id"]),
-            r["scenario"],
+            escape(r["scenario"]),
             r["state"],
-            r["started_utc"],
+            r["started_utc"][:16].replace("T", " "),  # --json gives it whole
             f"{r['simulated_time_s'] / 3600:.2f}",
             str(r["samples"]),
             "--" if r["seed"] is None else str(r["seed"]),

@@ -114,6 +114,12 @@ def test_short_scenario_to_td_with_store_exports_and_report(short_run, tmp_path)
     st.close()
     listed = json.loads(runner.invoke(app, ["runs", "--store", str(store), "--json"]).output)
     assert listed[0]["state"] == "finished"
+    # the table beside it: the simulated time's column says its unit, and every column is
+    # whole in 80 columns (rich shortens a squeezed cell with an ellipsis)
+    table = runner.invoke(app, ["runs", "--store", str(store)]).output
+    assert "sim. (h)" in table and "\u2026" not in table
+    assert listed[0]["started_utc"][:16].replace("T", " ") in table
+    assert "finished" in table and "samples" in table
     r = runner.invoke(app, ["report", "99", "--store", str(store)])
     assert r.exit_code == 2 and "no run 99" in r.output
     # by default the outputs go beside the run in the store, not into the working directory
