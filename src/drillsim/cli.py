@@ -24,6 +24,21 @@ app = typer.Typer(
 )
 console = Console()
 
+
+def _show(table: Table) -> None:
+    """Print a table with every number and word whole.
+
+    Squeezed into a narrow console, rich cuts a cell with an ellipsis ("1,260..." for
+    1,260.0 m). Each column is given at least the width of its longest word (a number is one),
+    so cells wrap between words only, and a table that is still wider than the console is
+    printed whole, for the terminal to wrap, rather than cropped at its edge.
+    """
+    for col in table.columns:
+        words = [w for cell in (col.header, *col.cells) for w in str(cell).split()]
+        col.min_width = max([len(w) for w in words] + [col.min_width or 0])
+    console.print(table, crop=False)
+
+
 _SYSTEM_HELP = "Unit system of the output: si, field or metric."
 _SCENARIO_HELP = "A built-in scenario (drillsim scenario list) or a scenario file (YAML/JSON)."
 
@@ -112,10 +127,10 @@ def analyse(
             f"{sec.toolface:.0f}" if sec.kind == "arc" else "",
             w.plan.targets[sec.target].name,
         )
-    console.print(plan)
+    _show(plan)
 
     pts = s.interpolate(np.append(np.arange(0.0, s.md[-1], 300.0), s.md[-1]))
-    console.print(_survey_table("Survey (every 300 m)", pts, sysu))
+    _show(_survey_table("Survey (every 300 m)", pts, sysu))
 
     model = StringModel(s, w.string, w.wellbore, w.mud_density)
     td = w.plan.total_depth
@@ -142,14 +157,14 @@ def analyse(
             _fmt(r.surface_torque, "torque", sysu, 2),
             "--" if np.isnan(npt) else _fmt(npt, "length", sysu),
         )
-    console.print(tdt)
+    _show(tdt)
 
     bk = Table(title="Buckling at TD")
     bk.add_column("mode")
     bk.add_column(f"max WOB before helical buckling ({_u('force', sysu)})", justify="right")
     for mode in ("drilling", "sliding"):
         bk.add_row(mode, _fmt(model.max_wob(td, mode), "force", sysu))
-    console.print(bk)
+    _show(bk)
 
 
 @app.command()
@@ -234,7 +249,7 @@ def loads(
             _fmt(r["helical_limit [N]"], "force", sysu),
             " ".join(flags) or "ok",
         )
-    console.print(t)
+    _show(t)
     console.print(
         f"hookload {_fmt(res.hookload, 'force', sysu)} {f} ({mode}); picking up "
         f"{_fmt(res.pickup_hookload, 'force', sysu)} {f}; overpull margin at surface "
@@ -344,7 +359,7 @@ def bit(
             t.add_column(f"{n:.0f} rpm", justify="right")
         for i, wob_n in enumerate(wobs):
             t.add_row(_fmt(wob_n, "force", sysu), *(_fmt(v, kind, sysu, digits) for v in values[i]))
-        console.print(t)
+        _show(t)
 
 
 @app.command()
@@ -417,7 +432,7 @@ def hydraulics(
     t.add_column(f"pressure ({_u('pressure', sysu)})", justify="right")
     for name, value in res.breakdown().items():
         t.add_row(name, _fmt(value, "pressure", sysu))
-    console.print(t)
+    _show(t)
     # the bit's hydraulics, and the nozzles that would maximise power or impact at the pumps'
     # pressure (Bourgoyne et al. 1986, 4.9)
     from drillsim.hydraulics import (
@@ -472,7 +487,7 @@ def hydraulics(
             f"{n.total_flow_area / 0.0254**2:.3f}",
             f"3 x {n.nozzle_diameter / 0.0254 * 32:.1f}",
         )
-    console.print(opt)
+    _show(opt)
     sec = Table(title="Annulus by section")
     for c in (
         f"MD from ({_u('length', sysu)})",
@@ -492,7 +507,7 @@ def hydraulics(
             str(res.annulus_regime[i]),
             _fmt(res.annulus_loss[i], "pressure", sysu, 2),
         )
-    console.print(sec)
+    _show(sec)
     # hole cleaning: Guo & Liu (2011) minimum velocity with Rubiandini's inclination factor
     from drillsim.analysis import hole_cleaning
 
@@ -526,7 +541,7 @@ def hydraulics(
             _fmt(row["minimum_flow_rate [m^3/s]"], "flow_rate", sysu),
             "yes" if row["cleans"] else "[red]NO[/red]",
         )
-    console.print(hc)
+    _show(hc)
     shoe = w.wellbore.shoe_md
     ecd = res.ecd([shoe, td])
     console.print(
@@ -574,7 +589,7 @@ def hydraulics(
             _fmt(c.emw_shoe, "density", sysu, 3),
             flag,
         )
-    console.print(trip)
+    _show(trip)
     for direction in ("out", "in"):
         v = safe_tripping_speed(direction, case, max_speed=5.0)
         limit = "swab: pore pressure" if direction == "out" else "surge: fracture pressure"
@@ -716,7 +731,7 @@ def drill_off_command(
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
-    console.print(t)
+    _show(t)
     console.print(f"wrote {output}")
 
 
@@ -794,7 +809,7 @@ def survey(
     except ValueError as exc:
         console.print(f"[red]error:[/red] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(2) from None
-    console.print(_survey_table(sv.name, sv, unit_system))
+    _show(_survey_table(sv.name, sv, unit_system))
 
 
 def _log_and_survey(log_path, survey_path, mapping):
@@ -870,7 +885,7 @@ def calibrate(
         table.add_column(col, overflow="fold")
     for e in cal.estimates.values():
         table.add_row(e.name, f"{e.value:.4g}", f"{e.std_error:.3g}", e.unit, e.verdict)
-    console.print(table)
+    _show(table)
     for a in cal.assumptions:
         console.print(f"- {a}", soft_wrap=True, markup=False)
     page = output / "calibration.html"
@@ -913,7 +928,7 @@ def replay(
             f"{r['mean residual']:.4g}",
             f"{r['residual std']:.3g}",
         )
-    console.print(table)
+    _show(table)
     res.table.to_csv(output / "replay.csv", index=False)
     res.write_html(output / "replay.html", title=f"Replay of {log_path.name} on {sc.name}")
     console.print(f"results in {output}", soft_wrap=True, markup=False)
@@ -952,7 +967,7 @@ def scenario_list() -> None:
     t.add_column("description")
     for name in builtin_names():
         t.add_row(name, escape(load_scenario(name).description))
-    console.print(t)
+    _show(t)
 
 
 @scenario_app.command("show")
@@ -1261,7 +1276,7 @@ def run(
         t.add_row(k, str(summ[k]))
     for tg in summ["targets"]:
         t.add_row(escape(f"miss distance {tg['name']} [m]"), f"{tg['miss_distance_m']:.2f}")
-    console.print(t)
+    _show(t)
     if exports:
         console.print(f"log, survey and report in {summ['outputs']}")
     if summary_json is not None:
@@ -1680,7 +1695,7 @@ def runs(
             str(r["samples"]),
             "--" if r["seed"] is None else str(r["seed"]),
         )
-    console.print(t)
+    _show(t)
 
 
 def _interrupted(store, what: str):

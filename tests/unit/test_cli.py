@@ -232,3 +232,16 @@ def test_a_missing_extra_names_its_install_command(monkeypatch, tmp_path, module
     res = runner.invoke(app, ["serve", "short", "--store", str(tmp_path), *args])
     assert res.exit_code == 2
     assert command in _words(res.output)
+
+
+@pytest.mark.parametrize(
+    "args", [["loads"], ["loads", "--units", "field"], ["analyse", "--units", "field"]]
+)
+def test_tables_show_every_number_whole_in_80_columns(args):
+    # squeezed into 80 columns, rich once cut cells with an ellipsis: "1,260..." for an MD
+    res = runner.invoke(app, args, terminal_width=80)
+    assert res.exit_code == 0, res.output
+    assert "\u2026" not in res.output
+    # the string loads table still has its nine columns' headers and a row per station
+    if args[0] == "loads":
+        assert "helical" in res.output and res.output.count(" ok ") >= 10
