@@ -1165,7 +1165,11 @@ def run(
                 raise KeyboardInterrupt  # here, between steps, not inside a compiled kernel
             if task is None:
                 task = bar.add_task(
-                    sc.name, total=sim.total_depth - sim.start_md, depth=0.0, rop=0.0, simt="0 h"
+                    escape(sc.name),
+                    total=sim.total_depth - sim.start_md,
+                    depth=0.0,
+                    rop=0.0,
+                    simt="0 h",
                 )
             bar.update(
                 task,
