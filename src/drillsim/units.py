@@ -174,6 +174,21 @@ _ALIASES = {
     "lbf/100ft2": "lbf_per_100ft2",
     "lbf/100 ft2": "lbf_per_100ft2",
     "lbf/100ft^2": "lbf_per_100ft2",
+    "lbf/100 ft^2": "lbf_per_100ft2",
+    "lbf/100ft\u00b2": "lbf_per_100ft2",
+    "lbf/100 ft\u00b2": "lbf_per_100ft2",
+    "lbf/100 sq ft": "lbf_per_100ft2",
+    # the mud report's yield point and gel strengths: "lb/100 ft2" is a force per area
+    # (API RP 13B-1), the pound written for the pound-force
+    "lb/100ft2": "lbf_per_100ft2",
+    "lb/100 ft2": "lbf_per_100ft2",
+    "lb/100ft^2": "lbf_per_100ft2",
+    "lb/100 ft^2": "lbf_per_100ft2",
+    "lb/100ft\u00b2": "lbf_per_100ft2",
+    "lb/100 ft\u00b2": "lbf_per_100ft2",
+    "lb/100 sq ft": "lbf_per_100ft2",
+    "lbs/100ft2": "lbf_per_100ft2",
+    "lbs/100 ft2": "lbf_per_100ft2",
     # WITSML 1.4.1.1 unit symbols.
     "dega": "degree",
     "dega/30m": "deg_per_30m",
@@ -192,8 +207,11 @@ _ALIASES = {
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.
 _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
-# "8 1/2 in", "13/32 in": the fractions of tubular and nozzle sizes
-_MIXED_FRACTION = re.compile(r"^\s*(?:([-+]?\d+)\s+)?(\d+)\s*/\s*(\d+)(?![\d.])\s*(.*?)\s*$")
+# "8 1/2 in", "8-1/2 in", "13/32 in": the fractions of tubular and nozzle sizes (the hyphen
+# between the whole and the fraction is the usual US spelling: "12-1/4 in hole")
+_MIXED_FRACTION = re.compile(
+    r"^\s*(?:([-+]?\d+)(?:\s+|\s*-\s*))?(\d+)\s*/\s*(\d+)(?![\d.])\s*(.*?)\s*$"
+)
 
 
 def _normalise_unit(unit: str) -> str:
@@ -411,9 +429,9 @@ def unit_for(kind: str, system: str = "si") -> str:
 def convert_quantity(text: str, to_unit: str) -> float:
     """Read a quantity as a scenario file does and give it in ``to_unit``.
 
-    The same reader as the scenarios': mixed fractions (``"8 1/2 in"``, ``"13/32 in"``), a
-    weight in mass units for a force (``"12 t"`` to ``klbf``), the drilling aliases
-    (``"35 kft-lbf"``). A pressure gradient and a density convert into each other under
+    The same reader as the scenarios': mixed fractions (``"8 1/2 in"``, ``"8-1/2 in"``,
+    ``"13/32 in"``), a weight in mass units for a force (``"12 t"`` to ``klbf``), the drilling
+    aliases (``"35 kft-lbf"``). A pressure gradient and a density convert into each other under
     standard gravity (``"0.5 psi/ft"`` to ``sg``; ``"1.2 sg"`` to ``kPa/m``), as mud weights
     and pore gradients are written both ways.
 

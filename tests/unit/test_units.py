@@ -30,6 +30,13 @@ from drillsim import units
         ("8 1/2 in", "diameter", 8.5 * 0.0254),
         ("13/32 in", "diameter", 13 / 32 * 0.0254),
         ("9 5/8 in", "diameter", 9.625 * 0.0254),
+        # the hyphenated spelling of US tubular and hole sizes
+        ("8-1/2 in", "diameter", 8.5 * 0.0254),
+        ("12-1/4 in", "diameter", 12.25 * 0.0254),
+        # the mud report's yield point, its pound a pound-force (API RP 13B-1)
+        ("12 lb/100ft2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
+        ("12 lb/100 ft\u00b2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
+        ("12 lb/100 sq ft", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 t", "force", 12e3 * 9.80665),
         ("29.8 kg/m", "linear_weight", 29.8 * 9.80665),
     ],
