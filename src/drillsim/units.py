@@ -160,6 +160,21 @@ _ALIASES = {
     "ft-lb": "ft*lbf",
     "kft-lb": "kft*lbf",
     "lbf-ft": "ft*lbf",
+    "ft-lbs": "ft*lbf",
+    "kft-lbs": "kft*lbf",
+    "ft.lb": "ft*lbf",
+    "kft.lb": "kft*lbf",
+    "ft.lbs": "ft*lbf",
+    "kft.lbs": "kft*lbf",
+    # the metric torque as rig reports write it: "Nm" is the newton metre (not a unit of
+    # length), the hyphen a product
+    "Nm": "N*m",
+    "kNm": "kN*m",
+    "daNm": "daN*m",
+    "N-m": "N*m",
+    "kN-m": "kN*m",
+    "daN-m": "daN*m",
+    "lbm/gal": "ppg",
     # WITSML "c/s" is cycles (revolutions) per second; pint's Hz would be rad/s here.
     "c/s": "revolution/second",
     "m3": "m**3",

@@ -30,6 +30,14 @@ from drillsim import units
         ("8 1/2 in", "diameter", 8.5 * 0.0254),
         ("13/32 in", "diameter", 13 / 32 * 0.0254),
         ("9 5/8 in", "diameter", 9.625 * 0.0254),
+        # the torque as rig reports write it
+        ("35 ft-lbs", "torque", 35 * 0.3048 * 4.4482216152605),
+        ("35 kft-lbs", "torque", 35e3 * 0.3048 * 4.4482216152605),
+        ("35 ft.lb", "torque", 35 * 0.3048 * 4.4482216152605),
+        ("20 kNm", "torque", 20e3),
+        ("20 Nm", "torque", 20.0),
+        ("20 kN-m", "torque", 20e3),
+        ("10 lbm/gal", "density", 10 * 0.45359237 / 3.785411784e-3),
         # the hyphenated spelling of US tubular and hole sizes
         ("8-1/2 in", "diameter", 8.5 * 0.0254),
         ("12-1/4 in", "diameter", 12.25 * 0.0254),
