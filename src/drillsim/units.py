@@ -229,11 +229,83 @@ _MIXED_FRACTION = re.compile(
 )
 
 
+# Units written in capitals, as LAS headers and mud-logging exports write them ("KLBF", "PSI",
+# "F/HR", "KFT.LBF", "M" for metres): read by their lower-case spelling, and only when the
+# whole unit is in capitals, so that a unit whose case is its meaning keeps it ("mPa.s" is
+# not "MPa.s", "M" alone in capitals is the log's metre, not pint's molar)
+_CAPITALS = {
+    "m": "m",
+    "mm": "mm",
+    "cm": "cm",
+    "in": "inch",
+    "ft": "ft",
+    "f": "ft",
+    "s": "s",
+    "sec": "s",
+    "min": "min",
+    "h": "h",
+    "hr": "h",
+    "hrs": "h",
+    "n": "N",
+    "kn": "kN",
+    "dan": "daN",
+    "lbf": "lbf",
+    "klbf": "klbf",
+    "klb": "klb",
+    "lb": "lb",
+    "kg": "kg",
+    "n.m": "N*m",
+    "kn.m": "kN*m",
+    "dan.m": "daN*m",
+    "ft.lbf": "ft*lbf",
+    "kft.lbf": "kft*lbf",
+    "pa": "Pa",
+    "kpa": "kPa",
+    "mpa": "MPa",
+    "bar": "bar",
+    "psi": "psi",
+    "kpsi": "kpsi",
+    "m/h": "m/h",
+    "m/hr": "m/h",
+    "ft/h": "ft/h",
+    "ft/hr": "ft/h",
+    "f/h": "ft/h",
+    "f/hr": "ft/h",
+    "m/min": "m/min",
+    "ft/min": "ft/min",
+    "m/s": "m/s",
+    "rpm": "rpm",
+    "gpm": "gpm",
+    "bpm": "bpm",
+    "l/min": "L/min",
+    "m3/min": "m**3/min",
+    "m3/h": "m**3/h",
+    "m3/s": "m**3/s",
+    "ppg": "ppg",
+    "lb/gal": "ppg",
+    "sg": "sg",
+    "g/cc": "g/cm**3",
+    "g/cm3": "g/cm**3",
+    "kg/m3": "kg/m**3",
+    "cp": "cP",
+    "mpa.s": "mPa*s",
+    "kw": "kW",
+    "hp": "hp",
+    "deg": "degree",
+    "degc": "degC",
+    "degf": "degF",
+    "deg/30m": "deg_per_30m",
+    "deg/100ft": "deg_per_100ft",
+}
+
+
 def _normalise_unit(unit: str) -> str:
     text = unit.strip()
     alias = _ALIASES.get(text) if text in _ALIASES else _ALIASES.get(text.lower())
     if alias is not None:
         return alias
+    if text.isupper() and text.lower() in _CAPITALS:
+        return _CAPITALS[text.lower()]
     return _DOT_PRODUCT.sub("*", text).replace("^", "**")
 
 

@@ -38,6 +38,17 @@ from drillsim import units
         ("20 Nm", "torque", 20.0),
         ("20 kN-m", "torque", 20e3),
         ("10 lbm/gal", "density", 10 * 0.45359237 / 3.785411784e-3),
+        # units in capitals, as LAS headers write them; read by their lower-case spelling
+        ("5 KLBF", "force", 5e3 * 4.4482216152605),
+        ("3000 PSI", "pressure", 3000 * 6894.757293168),
+        ("10 M", "length", 10.0),
+        ("10 F", "length", 3.048),
+        ("20 MPA", "pressure", 20e6),
+        ("20 MPA.S", "viscosity", 0.02),
+        ("10 PPG", "density", 10 * 0.45359237 / 3.785411784e-3),
+        # ... while a unit whose case is its meaning keeps it
+        ("20 mPa.s", "viscosity", 0.02),
+        ("20 MPa", "pressure", 20e6),
         # the hyphenated spelling of US tubular and hole sizes
         ("8-1/2 in", "diameter", 8.5 * 0.0254),
         ("12-1/4 in", "diameter", 12.25 * 0.0254),

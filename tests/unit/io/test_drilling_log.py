@@ -93,6 +93,36 @@ def test_las_written_by_lasio(tmp_path):
     assert log.values("wob_surface")[0] == pytest.approx(98066.5)
 
 
+def test_las_with_its_units_in_capitals(tmp_path):
+    # LAS files from logging units often write units in capitals: "F" for feet, "KLBF",
+    # "KFT.LBF", "PSI", "F/HR", "GPM". Each is the same quantity as in lower case (the NIST
+    # factors: ft = 0.3048 m, lbf = 4.4482216152605 N, psi = 6894.757293168 Pa, gal =
+    # 3.785411784e-3 m^3)
+    import lasio
+
+    las = lasio.LASFile()
+    las.append_curve("DEPT", np.array([5000.0, 5001.0]), unit="F")
+    las.append_curve("HKLD", np.array([200.0, 201.0]), unit="KLBF")
+    las.append_curve("TQA", np.array([10.0, 11.0]), unit="KFT.LBF")
+    las.append_curve("SPPA", np.array([3000.0, 3010.0]), unit="PSI")
+    las.append_curve("ROP", np.array([60.0, 61.0]), unit="F/HR")
+    las.append_curve("TFLO", np.array([600.0, 601.0]), unit="GPM")
+    las.append_curve("RPM", np.array([120.0, 121.0]), unit="RPM")
+    p = tmp_path / "caps.las"
+    with p.open("w") as fh:
+        las.write(fh, version=2.0)
+    log = read_drilling_log(p)
+    assert log.position[0] == pytest.approx(5000 * 0.3048, rel=1e-12)
+    assert log.values("hookload")[0] == pytest.approx(200e3 * 4.4482216152605, rel=1e-12)
+    assert log.values("surface_torque")[0] == pytest.approx(
+        10e3 * 0.3048 * 4.4482216152605, rel=1e-12
+    )
+    assert log.values("spp")[0] == pytest.approx(3000 * 6894.757293168, rel=1e-12)
+    assert log.values("rop")[0] == pytest.approx(60 * 0.3048 / 3600.0, rel=1e-12)
+    assert log.values("flow_in")[0] == pytest.approx(600 * 3.785411784e-3 / 60.0, rel=1e-12)
+    assert log.values("surface_rpm")[1] == pytest.approx(121.0)
+
+
 def test_not_a_file(tmp_path):
     with pytest.raises(LogError, match="no such file"):
         read_drilling_log(tmp_path / "nope.csv")
