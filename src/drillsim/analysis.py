@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from drillsim._validate import as_scalar
 from drillsim.mechanics import GRADES, StringModel, tensile_yield, torsional_yield
 from drillsim.scenario import Scenario, Well, assemble, load_scenario
 
@@ -102,7 +103,10 @@ def string_loads(
         One of :data:`drillsim.mechanics.MODES` (``"pickup"``, ``"slackoff"``, ``"rotating"``,
         ``"drilling"``, ``"sliding"``).
     wob, tob : float
-        Weight [N] and torque [N.m] on bit, in the on-bottom modes (ignored off bottom).
+        Weight [N], in [0, 2e6] (the setpoints' range), and torque [N.m], in [0, 2e5], on bit,
+        in the on-bottom modes (ignored off bottom). A WOB more than the string's weight gives
+        at the depth makes the hookload negative (:attr:`StringLoads.hookload`): the hook
+        would have to push.
     design_factor : float
         The yield is divided by it [-], >= 1 (1.3 for tension is common practice).
     well : Well, optional
@@ -119,6 +123,8 @@ def string_loads(
     sc = load_scenario(scenario)
     if not design_factor >= 1.0:
         raise ValueError(f"design_factor must be >= 1, got {design_factor!r}")
+    wob = as_scalar("wob", wob, lo=0.0, hi=2e6, unit="N")
+    tob = as_scalar("tob", tob, lo=0.0, hi=2e5, unit="N.m")
     w = assemble(sc) if well is None else well
     depth = w.plan.total_depth if bit_depth is None else float(bit_depth)
     if not 0.0 < depth <= w.plan.total_depth + 1e-6:

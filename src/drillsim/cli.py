@@ -256,6 +256,11 @@ def loads(
         f"{_fmt(res.overpull_margin, 'force', sysu)} {f} (the top pipe's yield / "
         f"{design_factor:g} less the pick-up hookload)"
     )
+    if res.hookload < 0.0:
+        console.print(
+            f"[red]the hookload is negative: the string's weight at this depth cannot give "
+            f"{_fmt(wob_n, 'force', sysu)} {f} on the bit, the hook would have to push"
+        )
     if plot is not None:
         import matplotlib
 

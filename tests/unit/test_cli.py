@@ -190,6 +190,13 @@ def test_string_loads_against_their_limits(tmp_path):
     assert own.exit_code == 0 and "klbf" in own.output
     bad = runner.invoke(app, ["loads", "--depth", "9000 m"])
     assert bad.exit_code != 0 and "planned TD" in bad.output
+    # a WOB the string's weight cannot give at TD: the hookload comes out negative, and the
+    # table says so rather than printing it as if it were a load (the default string's
+    # buoyed weight at TD is about 810 kN, its rotating hookload)
+    heavy = runner.invoke(app, ["loads", "--wob", "1000 kN"])
+    assert heavy.exit_code == 0 and "hookload is negative" in _words(heavy.output)
+    light = runner.invoke(app, ["loads", "--wob", "150 kN"])
+    assert light.exit_code == 0 and "negative" not in light.output
 
 
 def test_hydraulics_gives_the_bits_power_impact_and_optimum_nozzles():

@@ -39,6 +39,10 @@ def test_the_load_table_uses_the_yield_over_the_design_factor():
     assert surface["tension [N]"] == pytest.approx(loads.pickup_hookload, rel=1e-9)
     with pytest.raises(ValueError, match="design_factor"):
         string_loads("default", design_factor=0.8)
+    # a WOB or TOB out of range is named, never a table of loads from it
+    for kwargs, name in (({"wob": -50e3}, "wob"), ({"wob": 1e9}, "wob"), ({"tob": -1.0}, "tob")):
+        with pytest.raises(ValueError, match=rf"^{name} must be in"):
+            string_loads("default", **kwargs)
 
 
 def test_the_make_up_torque_limit_is_the_rp7g_value_for_the_built_in_tool_joints():
