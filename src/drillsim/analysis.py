@@ -230,8 +230,8 @@ def hole_cleaning(
     step = sc.roadmap_at(depth)
     q = float(step.flow_rate if flow_rate is None else flow_rate)
     n = float(step.rpm if rpm is None else rpm)
-    if not q > 0.0:
-        raise ValueError(f"flow_rate must be > 0 m^3/s, got {q!r}")
+    if not 0.0 < q <= 1.0:  # the setpoints' range (60,000 L/min at most)
+        raise ValueError(f"flow_rate must be in (0, 1] m^3/s, got {q!r}")
     system = CirculatingSystem(
         w.plan.survey,
         w.string,
