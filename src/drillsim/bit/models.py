@@ -197,8 +197,9 @@ def pessier_torque(wob, rpm, ucs, bit_diameter, friction, k=0.0):
     mu = as_array("friction", friction, lo=0.0, hi=5.0, lo_open=True, ndim=None)
     k = as_scalar("k", k, lo=0.0)
     u = as_array("ucs", ucs, lo=0.0, unit="Pa", ndim=None)
+    # the speed is checked even where the cutting term does not read it: a NaN is a mistake
+    n = as_array("rpm", rpm, lo=0.0, lo_open=k > 0.0, unit="rev/min", ndim=None)
     if k > 0.0:
-        n = as_array("rpm", rpm, lo=0.0, lo_open=True, unit="rev/min", ndim=None)
         cut = k * u / n
     else:
         cut = 0.0 * u

@@ -108,7 +108,42 @@ def buckingham_reiner_wall_stress(
     With ``exact=False`` the approximation itself is returned: the field formula of the
     textbooks, ``dp/dL = mu_p v / (1500 d^2) + tau_y / (225 d)`` [psi/ft] (Bourgoyne et al.
     1986, eq. 4.57), which over-predicts by the neglected ``tau_0^4 / (3 tau_w^3)``.
+
+    Parameters
+    ----------
+    velocity : array_like
+        Mean velocity [m/s], >= 0.
+    diameter : array_like
+        Pipe inner diameter [m], in (0, 2].
+    plastic_viscosity : array_like
+        [Pa.s], in (0, 1].
+    yield_point : array_like
+        [Pa], in [0, 200].
+
+    Examples
+    --------
+    A Newtonian fluid (no yield point) is exact, ``8 eta V / d``: 0.02 Pa.s at 2 m/s in a
+    0.1 m pipe gives 3.2 Pa
+
+    >>> round(float(buckingham_reiner_wall_stress(2.0, 0.1, 0.02, 0.0)), 12)
+    3.2
     """
+    v, d, eta, tau0 = _wall_args(velocity, diameter, plastic_viscosity, yield_point, "diameter")
+    return _buckingham_reiner(v, d, eta, tau0, exact=exact)
+
+
+def _wall_args(velocity, diameter, plastic_viscosity, yield_point, diameter_name):
+    v = as_array("velocity", velocity, lo=0.0, unit="m/s", ndim=None)
+    d = as_array(diameter_name, diameter, lo=0.0, lo_open=True, hi=2.0, unit="m", ndim=None)
+    eta = as_array(
+        "plastic_viscosity", plastic_viscosity, lo=0.0, lo_open=True, hi=1.0, unit="Pa.s", ndim=None
+    )
+    tau0 = as_array("yield_point", yield_point, lo=0.0, hi=200.0, unit="Pa", ndim=None)
+    return v, d, eta, tau0
+
+
+def _buckingham_reiner(velocity, diameter, plastic_viscosity, yield_point, *, exact=True):
+    """:func:`buckingham_reiner_wall_stress` of checked arguments."""
     v = np.asarray(velocity, dtype=float)
     nom = 8.0 * plastic_viscosity * v / diameter
     tau0 = np.asarray(yield_point, dtype=float) + 0.0 * nom
@@ -134,7 +169,34 @@ def slot_wall_stress(velocity, gap_diameter, plastic_viscosity, yield_point):
 
     ``tau_w = tau_0 / beta``, written without dividing by ``tau_0`` on the small-Se branch
     (``tau_w = 12 eta V / (D - d) + 1.3 tau_0``) so that a Newtonian fluid is exact.
+
+    Parameters
+    ----------
+    velocity : array_like
+        Mean annular velocity [m/s], >= 0 (at rest, the yield point).
+    gap_diameter : array_like
+        Hydraulic diameter ``D - d`` [m], in (0, 2].
+    plastic_viscosity : array_like
+        [Pa.s], in (0, 1].
+    yield_point : array_like
+        [Pa], in [0, 200].
+
+    Examples
+    --------
+    A Newtonian fluid, ``12 eta V / (D - d)``: 0.02 Pa.s at 1 m/s in a 0.05 m gap gives 4.8 Pa
+
+    >>> round(float(slot_wall_stress(1.0, 0.05, 0.02, 0.0)), 12)
+    4.8
     """
+    v, d, eta, tau0 = _wall_args(
+        velocity, gap_diameter, plastic_viscosity, yield_point, "gap_diameter"
+    )
+    # at rest the slot's beta tends to 1 as Se grows without bound: the wall holds tau_0
+    return np.where(v > 0.0, _slot(v, d, eta, tau0), tau0 + 0.0 * v)
+
+
+def _slot(velocity, gap_diameter, plastic_viscosity, yield_point):
+    """:func:`slot_wall_stress` of checked arguments."""
     v = np.asarray(velocity, dtype=float)
     eta = plastic_viscosity
     tau0 = np.asarray(yield_point, dtype=float) + 0.0 * v
@@ -165,9 +227,9 @@ def _flow(geometry, flow_rate, area, dh, length, density, pv, yp, roughness):
     with np.errstate(divide="ignore"):
         lam_t = c * (1.46 * k / dh + 100.0 / np.where(re > 0, re, 1.0)) ** 0.25
     if geometry == "pipe":
-        tw_l = buckingham_reiner_wall_stress(v, dh, eta, tau0)
+        tw_l = _buckingham_reiner(v, dh, eta, tau0)
     else:
-        tw_l = slot_wall_stress(v, dh, eta, tau0)
+        tw_l = _slot(v, dh, eta, tau0)
     tw_t = lam_t * rho * v**2 / 8.0
     tw = np.where(turb, tw_t, tw_l)
     static = v <= 0

@@ -86,8 +86,28 @@ def vertical_buckling_loads(youngs_modulus, moment_of_inertia, buoyed_weight):
         Area moment of inertia [m^4].
     buoyed_weight : array_like
         [N/m].
+
+    Each is > 0 (a zero or NaN is refused, naming it).
+
+    Examples
+    --------
+    5 in drill pipe (E I = 207 GPa x 4.9e-6 m^4) of 260 N/m buoyed: ``(E I w^2)^(1/3)`` is
+    4,093 N, times 2.55 and 5.55:
+
+    >>> [round(float(x)) for x in vertical_buckling_loads(207e9, 4.9e-6, 260.0)]
+    [10437, 22716]
     """
-    base = np.cbrt(np.asarray(youngs_modulus) * moment_of_inertia * np.square(buoyed_weight))
+    e = as_array("youngs_modulus", youngs_modulus, lo=0.0, lo_open=True, unit="Pa", ndim=None)
+    i = as_array(
+        "moment_of_inertia", moment_of_inertia, lo=0.0, lo_open=True, unit="m^4", ndim=None
+    )
+    w = as_array("buoyed_weight", buoyed_weight, lo=0.0, lo_open=True, unit="N/m", ndim=None)
+    return _vertical(e, i, w)
+
+
+def _vertical(e, i, w):
+    """:func:`vertical_buckling_loads` of checked arrays."""
+    base = np.cbrt(np.asarray(e) * i * np.square(w))
     return _VERTICAL_SIN * base, _VERTICAL_HEL * base
 
 
@@ -126,7 +146,7 @@ def sinusoidal_buckling_load(
         youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance
     )
     dp = SINUSOIDAL_COEFFICIENT * np.sqrt(e * i * w * np.sin(np.radians(inc)) / r)
-    vert, _ = vertical_buckling_loads(e, i, w)
+    vert, _ = _vertical(e, i, w)
     out = np.maximum(dp, vert)
     return float(out) if out.ndim == 0 else out
 
@@ -157,6 +177,6 @@ def helical_buckling_load(
         youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance
     )
     hel = HELICAL_COEFFICIENT * np.sqrt(e * i * w * np.sin(np.radians(inc)) / r)
-    _, vert = vertical_buckling_loads(e, i, w)
+    _, vert = _vertical(e, i, w)
     out = np.maximum(hel, vert)
     return float(out) if out.ndim == 0 else out

@@ -49,10 +49,22 @@ def tangent(inc, azi) -> np.ndarray:
     Parameters
     ----------
     inc : array_like
-        Inclination from vertical [deg].
+        Inclination from vertical [deg], in [0, 180].
     azi : array_like
-        Azimuth from north, clockwise [deg].
+        Azimuth from north, clockwise [deg], finite.
+
+    Examples
+    --------
+    >>> [round(float(x), 6) for x in tangent(90.0, 0.0)]
+    [1.0, 0.0, 0.0]
     """
+    inc = as_array("inc", inc, lo=0.0, hi=180.0, unit="deg", ndim=None)
+    azi = as_array("azi", azi, unit="deg", ndim=None)
+    return _tangent(inc, azi)
+
+
+def _tangent(inc, azi) -> np.ndarray:
+    """:func:`tangent` of checked angles."""
     i = np.radians(inc)
     a = np.radians(azi)
     si = np.sin(i)
@@ -74,6 +86,10 @@ def unit_tangent(inc: float, azi: float) -> np.ndarray:
     >>> [round(float(x), 6) for x in unit_tangent(90.0, 90.0)]
     [0.0, 1.0, 0.0]
     """
+    # per step: only what would make the tangent NaN is refused (a direction from an
+    # extrapolation may stand a little outside [0, 180] deg and is still a direction)
+    if not (math.isfinite(inc) and math.isfinite(azi)):
+        raise ValueError(f"inc and azi must be finite numbers [deg], got {inc!r}, {azi!r}")
     i, a = math.radians(inc), math.radians(azi)
     return np.array([math.sin(i) * math.cos(a), math.sin(i) * math.sin(a), math.cos(i)])
 
@@ -105,8 +121,14 @@ def dogleg(inc1, azi1, inc2, azi2) -> np.ndarray:
     >>> round(float(dogleg(10.0, 0.0, 20.0, 0.0)), 12)
     10.0
     """
-    t1 = tangent(inc1, azi1)
-    t2 = tangent(inc2, azi2)
+    t1 = _tangent(
+        as_array("inc1", inc1, lo=0.0, hi=180.0, unit="deg", ndim=None),
+        as_array("azi1", azi1, unit="deg", ndim=None),
+    )
+    t2 = _tangent(
+        as_array("inc2", inc2, lo=0.0, hi=180.0, unit="deg", ndim=None),
+        as_array("azi2", azi2, unit="deg", ndim=None),
+    )
     return np.degrees(
         2.0 * np.arctan2(np.linalg.norm(t2 - t1, axis=-1), np.linalg.norm(t2 + t1, axis=-1))
     )

@@ -153,3 +153,14 @@ def test_drillbotics_bad_input(fn, kwargs, name):
 def test_wear_bad_grade():
     with pytest.raises(ValueError, match="dull_grade"):
         wear_function(9.0)
+
+
+def test_pessier_torque_checks_the_speed_even_without_a_cutting_term():
+    from drillsim.bit import pessier_torque
+
+    with pytest.raises(ValueError, match=r"^rpm must be finite"):
+        pessier_torque(100e3, float("nan"), 50e6, 0.2159, 0.8)
+    # k = 0: the sliding-friction torque (d / 3) mu WOB alone, whatever the speed
+    assert float(pessier_torque(100e3, 120.0, 50e6, 0.2159, 0.8)) == pytest.approx(
+        0.2159 / 3.0 * 0.8 * 100e3, rel=1e-12
+    )

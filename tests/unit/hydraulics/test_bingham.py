@@ -125,3 +125,22 @@ def test_bad_annulus_input():
         bingham_annulus_pressure_loss(0.03, 0.2, 0.2, 100.0, 1200.0, 0.02, 7.0)
     with pytest.raises(ValueError, match="hole_diameter"):
         bingham_annulus_pressure_loss(0.03, -0.2, 0.1, 100.0, 1200.0, 0.02, 7.0)
+
+
+def test_wall_stresses_name_a_bad_argument_and_hold_the_yield_point_at_rest():
+    from drillsim.hydraulics import buckingham_reiner_wall_stress, slot_wall_stress
+
+    for f in (buckingham_reiner_wall_stress, slot_wall_stress):
+        with pytest.raises(ValueError, match=r"^velocity must be finite"):
+            f(float("nan"), 0.1, 0.02, 5.0)
+        with pytest.raises(ValueError, match=r"^plastic_viscosity must be in"):
+            f(1.0, 0.1, 0.0, 5.0)
+        with pytest.raises(ValueError, match=r"^yield_point must be in"):
+            f(1.0, 0.1, 0.02, -1.0)
+        # at rest a Bingham fluid's wall holds its yield point: the limit of both laws as
+        # the velocity goes to zero (slot: beta -> 1 as Se -> inf; pipe: the Newton root)
+        assert float(f(0.0, 0.1, 0.02, 5.0)) == pytest.approx(5.0, rel=1e-12)
+        assert float(f(1e-7, 0.1, 0.02, 5.0)) == pytest.approx(5.0, rel=1e-3)
+    # Newtonian (no yield point): the pipe's 8 eta V / d and the slot's 12 eta V / (D - d)
+    assert float(buckingham_reiner_wall_stress(2.0, 0.1, 0.02, 0.0)) == pytest.approx(3.2)
+    assert float(slot_wall_stress(1.0, 0.05, 0.02, 0.0)) == pytest.approx(4.8)

@@ -82,3 +82,18 @@ def test_bad_input(args, name):
         sinusoidal_buckling_load(*args)
     with pytest.raises(ValueError, match=name):
         helical_buckling_load(*args)
+
+
+def test_vertical_loads_by_hand_and_their_arguments_named():
+    from drillsim.mechanics import vertical_buckling_loads
+
+    # Wu & Juvkam-Wold (1993): 2.55 and 5.55 (E I w^2)^(1/3); E I = 1.0143e6 N.m^2, w = 260
+    # N/m: (E I w^2)^(1/3) = 4,093.6 N
+    base = (207e9 * 4.9e-6 * 260.0**2) ** (1.0 / 3.0)
+    sin, hel = vertical_buckling_loads(207e9, 4.9e-6, 260.0)
+    assert float(sin) == pytest.approx(2.55 * base, rel=1e-12)
+    assert float(hel) == pytest.approx(5.55 * base, rel=1e-12)
+    with pytest.raises(ValueError, match=r"^buoyed_weight must be"):
+        vertical_buckling_loads(207e9, 4.9e-6, float("nan"))
+    with pytest.raises(ValueError, match=r"^youngs_modulus must be"):
+        vertical_buckling_loads(0.0, 4.9e-6, 260.0)

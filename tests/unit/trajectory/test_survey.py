@@ -162,3 +162,18 @@ def test_large_survey_errors_name_the_argument(rng):
     inc[20_000] = np.nan
     with pytest.raises(ValueError, match="inc must be finite"):
         minimum_curvature(md, inc, azi)
+
+
+def test_direction_functions_refuse_what_would_make_them_nan():
+    from drillsim.trajectory.survey import dogleg, tangent, unit_tangent
+
+    with pytest.raises(ValueError, match=r"^inc must be"):
+        tangent(float("nan"), 10.0)
+    with pytest.raises(ValueError, match=r"^inc must be"):
+        tangent(190.0, 10.0)  # an inclination is at most 180 deg
+    with pytest.raises(ValueError, match=r"^azi2 must be"):
+        dogleg(10.0, 0.0, 20.0, float("inf"))
+    with pytest.raises(ValueError, match="inc and azi must be finite"):
+        unit_tangent(float("nan"), 0.0)
+    # the dogleg between two directions 90 deg apart in azimuth, both horizontal, is 90 deg
+    assert float(dogleg(90.0, 0.0, 90.0, 90.0)) == pytest.approx(90.0, abs=1e-12)
