@@ -105,8 +105,12 @@ def direction_angles(t) -> tuple[float, float]:
     >>> direction_angles([0.0, 0.0, 1.0])
     (0.0, 0.0)
     """
-    inc = math.degrees(math.acos(max(-1.0, min(1.0, t[2]))))
-    azi = math.degrees(math.atan2(t[1], t[0])) % 360.0
+    north, east, down = t[0], t[1], t[2]
+    # a NaN would pass the clamp as 1 (min(1.0, nan) is 1.0) and read as vertical
+    if not (math.isfinite(north) and math.isfinite(east) and math.isfinite(down)):
+        raise ValueError(f"t must be a finite vector (north, east, down), got {list(t[:3])}")
+    inc = math.degrees(math.acos(max(-1.0, min(1.0, down))))
+    azi = math.degrees(math.atan2(east, north)) % 360.0
     return inc, azi
 
 

@@ -175,5 +175,11 @@ def test_direction_functions_refuse_what_would_make_them_nan():
         dogleg(10.0, 0.0, 20.0, float("inf"))
     with pytest.raises(ValueError, match="inc and azi must be finite"):
         unit_tangent(float("nan"), 0.0)
+    # a NaN component once passed the clamp as 1 and read as a vertical hole
+    from drillsim.trajectory import direction_angles
+
+    with pytest.raises(ValueError, match="finite vector"):
+        direction_angles([0.0, 0.0, float("nan")])
+    assert direction_angles([0.0, 1.0, 0.0]) == pytest.approx((90.0, 90.0), abs=1e-12)
     # the dogleg between two directions 90 deg apart in azimuth, both horizontal, is 90 deg
     assert float(dogleg(90.0, 0.0, 90.0, 90.0)) == pytest.approx(90.0, abs=1e-12)
