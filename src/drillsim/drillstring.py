@@ -50,6 +50,12 @@ class Material:
     poisson_ratio: float
     name: str = ""
 
+    def __post_init__(self):
+        as_scalar("density", self.density, lo=0.0, lo_open=True, unit="kg/m^3")
+        as_scalar("youngs_modulus", self.youngs_modulus, lo=0.0, lo_open=True, unit="Pa")
+        # a stable isotropic solid: -1 < nu < 0.5
+        as_scalar("poisson_ratio", self.poisson_ratio, lo=-1.0, hi=0.5, lo_open=True, hi_open=True)
+
     @property
     def shear_modulus(self) -> float:
         """G = E / (2 (1 + nu)) [Pa] (seed 3.3)."""

@@ -142,6 +142,14 @@ class Drawworks:
     sheave_efficiency: float
     travelling_weight: float
 
+    def __post_init__(self):  # the scenario schema's ranges, for a rig built by hand
+        as_scalar("max_hookload", self.max_hookload, lo=0.0, lo_open=True, unit="N")
+        as_scalar("max_block_speed", self.max_block_speed, lo=0.0, lo_open=True, unit="m/s")
+        as_scalar("max_power", self.max_power, lo=0.0, lo_open=True, unit="W")
+        as_scalar("lines", self.lines, lo=2.0, hi=16.0)
+        as_scalar("sheave_efficiency", self.sheave_efficiency, lo=0.5, lo_open=True, hi=1.0)
+        as_scalar("travelling_weight", self.travelling_weight, lo=0.0, unit="N")
+
     def max_speed(self, hook_load: float) -> float:
         """Largest hoisting speed at a hook load [m/s]: rated speed, or the power at the hook."""
         eff = hoisting_efficiency(self.lines, self.sheave_efficiency)
@@ -168,6 +176,12 @@ class TopDrive:
     base_rpm: float
     inertia: float
 
+    def __post_init__(self):  # the scenario schema's ranges, for a rig built by hand
+        as_scalar("max_rpm", self.max_rpm, lo=0.0, lo_open=True, unit="rev/min")
+        as_scalar("max_torque", self.max_torque, lo=0.0, lo_open=True, unit="N.m")
+        as_scalar("base_rpm", self.base_rpm, lo=0.0, lo_open=True, unit="rev/min")
+        as_scalar("inertia", self.inertia, lo=0.0, lo_open=True, unit="kg.m^2")
+
     def torque_limit(self, rpm: float) -> float:
         """Largest continuous torque at a speed [N.m] (the torque-speed envelope)."""
         r = abs(rpm)
@@ -189,6 +203,11 @@ class MudPumps:
     max_pressure: float
     max_flow: float
     max_power: float
+
+    def __post_init__(self):  # the scenario schema's ranges, for pumps built by hand
+        as_scalar("max_pressure", self.max_pressure, lo=0.0, lo_open=True, unit="Pa")
+        as_scalar("max_flow", self.max_flow, lo=0.0, lo_open=True, unit="m^3/s")
+        as_scalar("max_power", self.max_power, lo=0.0, lo_open=True, unit="W")
 
     def limit_flow(
         self,

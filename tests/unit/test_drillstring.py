@@ -83,3 +83,12 @@ def test_axial_stiffness_is_springs_in_series():
     assert axial_stiffness(s, 2000.0) == pytest.approx(expected, rel=1e-12)
     # a longer string is softer, in proportion to the pipe's share
     assert axial_stiffness(s, 3000.0) < axial_stiffness(s, 2000.0)
+
+
+def test_a_material_names_a_bad_property():
+    from drillsim.drillstring import Material
+
+    with pytest.raises(ValueError, match=r"^youngs_modulus must be finite"):
+        Material(7850.0, float("nan"), 0.3)
+    with pytest.raises(ValueError, match=r"^poisson_ratio must be in"):
+        Material(7850.0, 207e9, 0.5)  # incompressible: no shear modulus to speak of

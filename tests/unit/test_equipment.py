@@ -2,7 +2,7 @@
 
 import pytest
 
-from drillsim.equipment import FLOW_RESOLUTION, MudPumps
+from drillsim.equipment import FLOW_RESOLUTION, Drawworks, MudPumps, TopDrive
 
 PUMPS = MudPumps(max_pressure=300e5, max_flow=0.06, max_power=1.2e6)
 
@@ -123,3 +123,23 @@ def test_a_search_given_replaces_the_warm_search_and_falls_back_to_the_bisection
 
     q, clipped = PUMPS.limit_flow(0.05, smooth, near=0.03, search=gives_up)
     assert clipped and q == bisection(PUMPS, 0.05, smooth)
+
+
+@pytest.mark.parametrize(
+    ("make", "name"),
+    [
+        (
+            lambda: MudPumps(max_pressure=float("nan"), max_flow=0.06, max_power=1.2e6),
+            "max_pressure",
+        ),
+        (lambda: MudPumps(max_pressure=300e5, max_flow=0.0, max_power=1.2e6), "max_flow"),
+        (lambda: TopDrive(float("nan"), 60e3, 110.0, 150.0), "max_rpm"),
+        (lambda: TopDrive(220.0, 60e3, 110.0, -1.0), "inertia"),
+        (lambda: Drawworks(4.5e6, 1.5, 1.0e6, 10, 1.2, 3e5), "sheave_efficiency"),
+        (lambda: Drawworks(4.5e6, 1.5, 1.0e6, 1, 0.97, 3e5), "lines"),
+    ],
+)
+def test_equipment_built_by_hand_names_a_bad_rating(make, name):
+    # a NaN rating once made no limit at all: TopDrive(nan, ...).limit_rpm(120) let 120 through
+    with pytest.raises(ValueError, match=rf"^{name} must be"):
+        make()

@@ -34,7 +34,7 @@ import numba
 import numpy as np
 
 from drillsim._validate import as_scalar, per_course
-from drillsim.trajectory.survey import _check_stations, tangent
+from drillsim.trajectory.survey import _check_stations, _tangent
 
 __all__ = [
     "MODES",
@@ -125,7 +125,7 @@ def course_geometry(inc, azi):
         ``a.g``, ``g.g`` (so that ``Fn^2 = F^2 aa + 2 F W ag + W^2 gg``) and ``cos(inc_m)``, the
         axial component of gravity along the mean tangent ``t_m``.
     """
-    t = tangent(inc, azi)
+    t = _tangent(inc, azi)
     t_up, t_low = t[:-1], t[1:]
     a = t_low - t_up
     tm = t_up + t_low

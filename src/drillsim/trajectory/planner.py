@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from drillsim._validate import as_scalar
-from drillsim.trajectory.survey import Survey, minimum_curvature, tangent
+from drillsim.trajectory.survey import Survey, _tangent, minimum_curvature
 
 __all__ = [
     "PlanSection",
@@ -67,6 +67,11 @@ class Target:
     radius: float = 0.0
     name: str = ""
 
+    def __post_init__(self):
+        for field_name in ("tvd", "north", "east"):
+            as_scalar(field_name, getattr(self, field_name), unit="m")
+        as_scalar("radius", self.radius, lo=0.0, unit="m")
+
     @property
     def position(self) -> np.ndarray:
         """Centre as (north, east, tvd) [m]."""
@@ -83,6 +88,12 @@ class TieIn:
     east: float = 0.0
     inc: float = 0.0
     azi: float = 0.0
+
+    def __post_init__(self):
+        for field_name in ("md", "tvd", "north", "east"):
+            as_scalar(field_name, getattr(self, field_name), unit="m")
+        as_scalar("inc", self.inc, lo=0.0, hi=180.0, unit="deg")
+        as_scalar("azi", self.azi, unit="deg")
 
 
 @dataclass(frozen=True)
@@ -187,7 +198,7 @@ def curve_hold(start: np.ndarray, direction: np.ndarray, target: np.ndarray, rad
 
 
 def _direction(inc: float, azi: float) -> np.ndarray:
-    return tangent(np.array([inc]), np.array([azi]))[0]
+    return _tangent(np.array([inc]), np.array([azi]))[0]
 
 
 def _inc_azi(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

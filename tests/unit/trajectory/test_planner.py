@@ -85,3 +85,13 @@ def test_bad_dls(dls):
 def test_no_targets():
     with pytest.raises(ValueError, match="at least one target"):
         plan_trajectory(TieIn(), [], 3.0)
+
+
+def test_targets_and_tie_ins_name_a_bad_coordinate():
+    # a NaN target once read as "cannot be reached within dls_max", and a NaN radius passed
+    with pytest.raises(ValueError, match=r"^tvd must be finite"):
+        Target(float("nan"), 0.0, 0.0)
+    with pytest.raises(ValueError, match=r"^radius must be"):
+        Target(1000.0, 0.0, 0.0, radius=-5.0)
+    with pytest.raises(ValueError, match=r"^inc must be in"):
+        TieIn(inc=200.0)
