@@ -115,8 +115,16 @@ class Component:
             as_scalar(
                 f"{label}.linear_weight", self.linear_weight, lo=0.0, lo_open=True, unit="N/m"
             )
-        if self.tool_joint_od is not None and self.tool_joint_od < self.od:
-            raise ValueError(f"{label}.tool_joint_od ({self.tool_joint_od} m) must be >= od")
+        if self.tool_joint_od is not None:
+            as_scalar(f"{label}.tool_joint_od", self.tool_joint_od, lo=self.od, unit="m")
+        if self.tool_joint_id is not None:
+            as_scalar(f"{label}.tool_joint_id", self.tool_joint_id, lo=0.0, unit="m")
+            if self.tool_joint_od is not None and self.tool_joint_id >= self.tool_joint_od:
+                raise ValueError(
+                    f"{label}.tool_joint_id ({self.tool_joint_id} m) must be smaller than "
+                    f"tool_joint_od ({self.tool_joint_od} m)"
+                )
+        as_scalar(f"{label}.tool_joint_length", self.tool_joint_length, lo=0.0, unit="m")
         as_scalar(f"{label}.joint_length", self.joint_length, lo=0.0, lo_open=True, unit="m")
         if self.tool_joint_length >= self.joint_length:
             raise ValueError(f"{label}.tool_joint_length must be shorter than joint_length")

@@ -92,3 +92,13 @@ def test_a_material_names_a_bad_property():
         Material(7850.0, float("nan"), 0.3)
     with pytest.raises(ValueError, match=r"^poisson_ratio must be in"):
         Material(7850.0, 207e9, 0.5)  # incompressible: no shear modulus to speak of
+
+
+def test_a_tool_joint_names_a_bad_size():
+    base = {"kind": "drill_pipe", "od": 0.127, "id": 0.1086, "length": 100.0}
+    with pytest.raises(ValueError, match=r"tool_joint_od must be finite"):
+        Component(**base, tool_joint_od=float("nan"))
+    with pytest.raises(ValueError, match=r"tool_joint_length must be finite"):
+        Component(**base, tool_joint_od=0.168, tool_joint_length=float("nan"))
+    with pytest.raises(ValueError, match=r"tool_joint_id .* must be smaller than tool_joint_od"):
+        Component(**base, tool_joint_od=0.168, tool_joint_id=0.2)
