@@ -423,7 +423,10 @@ def hydraulics(
         total_flow_area(w.nozzle_diameters),
         drive_pressure_drop=w.drive_pressure_drop,
     )
-    res = system.solve(q, rop=rop_ms, cuttings_density=w.cuttings_density)
+    try:
+        res = system.solve(q, rop=rop_ms, cuttings_density=w.cuttings_density)
+    except ValueError as exc:  # a flow that cannot carry the ROP's cuttings
+        raise typer.BadParameter(str(exc), param_hint="--flow") from None
     rh = w.bingham
     console.rule(f"[bold]Hydraulics of '{escape(w.name)}' at TD")
     console.print(

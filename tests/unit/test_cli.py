@@ -199,6 +199,14 @@ def test_string_loads_against_their_limits(tmp_path):
     assert light.exit_code == 0 and "negative" not in light.output
 
 
+def test_hydraulics_refuses_a_flow_that_cannot_carry_the_cuttings():
+    # once a traceback ("concentration must be in [0, 0.6]"); now the option's error
+    res = runner.invoke(app, ["hydraulics", "--flow", "0.5 L/min"])
+    assert res.exit_code == 2
+    assert "cannot carry the cuttings" in _words(res.output)
+    assert "Traceback" not in res.output
+
+
 def test_hydraulics_gives_the_bits_power_impact_and_optimum_nozzles():
     res = runner.invoke(app, ["hydraulics", "short"])
     assert res.exit_code == 0, res.output

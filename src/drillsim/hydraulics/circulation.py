@@ -151,9 +151,13 @@ def _cuttings_head(concentration, cuttings_density, mud_density, vertical_height
     return concentration * (cuttings_density - mud_density) * G * vertical_height
 
 
+#: The largest volume fraction of cuttings in the annulus [-]: a packed bed of cuttings.
+_PACKED = 0.6
+
+
 def cuttings_hydrostatic(concentration, cuttings_density, mud_density, vertical_height):
     """Extra annular head of cuttings ``phi (rho_c - rho) g h`` [Pa] (seed 5, corrected)."""
-    phi = as_array("concentration", concentration, lo=0.0, hi=0.6, ndim=None)
+    phi = as_array("concentration", concentration, lo=0.0, hi=_PACKED, ndim=None)
     rc = as_scalar("cuttings_density", cuttings_density, lo=1000.0, hi=5000.0, unit="kg/m^3")
     rho = as_scalar("mud_density", mud_density, lo=500.0, hi=3000.0, unit="kg/m^3")
     h = as_array("vertical_height", vertical_height, lo=0.0, unit="m", ndim=None)
@@ -810,6 +814,12 @@ class CirculatingSystem:
         d_hole = float(self.hole[-1])
         if check:
             phi = cuttings_concentration(rop, d_hole, q, transport_ratio) if q > 0 else 0.0
+            if phi > _PACKED:
+                raise ValueError(
+                    f"flow_rate {q * 6e4:.1f} L/min cannot carry the cuttings of a ROP of "
+                    f"{rop * 3600.0:.1f} m/h: they would fill {phi:.0%} of the annulus, over "
+                    f"the {_PACKED:.0%} of a packed bed; raise the flow or lower the ROP"
+                )
             cut = cuttings_hydrostatic(phi, cuttings_density, self.mud_density, tvd_bit)
         else:
             phi = _cuttings_phi(rop, d_hole, q, transport_ratio) if q > 0 else 0.0

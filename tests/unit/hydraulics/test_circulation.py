@@ -151,6 +151,11 @@ def test_bad_system():
     w = default_well()
     with pytest.raises(ValueError, match="flow_rate"):
         system()[1].solve(-0.01)
+    # 0.5 L/min against 20 m/h of 8 1/2 in hole (12 L/min of cuttings): the cuttings would
+    # fill 96 % of the annulus, more than a packed bed's 60 %; the error says so in the
+    # flow's and the ROP's terms, not as an out-of-range concentration
+    with pytest.raises(ValueError, match=r"0\.5 L/min cannot carry the cuttings.*96%"):
+        system()[1].solve(0.5 / 6e4, rop=20.0 / 3600.0)
     with pytest.raises(ValueError, match="nozzle_area"):
         CirculatingSystem(
             w.plan.survey, w.string, w.wellbore, 2000.0, 1200.0, BinghamPlastic(0.02, 7.0), 0.0
