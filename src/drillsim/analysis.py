@@ -192,8 +192,8 @@ def hole_cleaning(
     flow_rate : float, optional
         [m^3/s]; the roadmap's at the bit depth if None.
     rpm : float, optional
-        String rotary speed [rev/min]; the roadmap's at the bit depth if None. It sizes the cuttings
-        (``60 ROP / RPM`` [m]) and enters the inclination factor.
+        String rotary speed [rev/min], in (0, 1000]; the roadmap's at the bit depth if None. It
+        sizes the cuttings (``60 ROP / RPM`` [m]) and enters the inclination factor.
     bit_depth : float, optional
         [m]; the planned TD if None.
     cuttings_concentration : float
@@ -232,6 +232,11 @@ def hole_cleaning(
     n = float(step.rpm if rpm is None else rpm)
     if not 0.0 < q <= 1.0:  # the setpoints' range (60,000 L/min at most)
         raise ValueError(f"flow_rate must be in (0, 1] m^3/s, got {q!r}")
+    if not 0.0 < n <= 1000.0:
+        raise ValueError(
+            f"rpm must be in (0, 1000] rev/min, got {n!r}: the cuttings are sized by the bit's "
+            "depth of cut per revolution (60 ROP / RPM)"
+        )
     system = CirculatingSystem(
         w.plan.survey,
         w.string,

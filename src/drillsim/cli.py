@@ -405,12 +405,14 @@ def hydraulics(
         ("--rop", rop_ms, 0.0, 0.1, "m/s", "360 m/h"),
         ("--margin", margin_emw, 0.0, 500.0, "kg/m^3", "0.5 sg"),
     ):
-        if not lo <= value <= hi or (name == "--flow" and value <= 0.0):
+        # the stated maximum itself is allowed: 12,000 L/min is 0.2 m^3/s to the last bit or so
+        if not lo <= value <= hi * (1.0 + 1e-12) or (name == "--flow" and value <= 0.0):
             bracket = "(" if name == "--flow" else "["
             raise typer.BadParameter(
                 f"{value:.6g} {unit} is outside {bracket}{lo:g}, {hi:g}] {unit} (up to {shown})",
                 param_hint=name,
             )
+    q = min(q, 0.2)  # the maximum written in L/min converts a rounding over it
     sysu = unit_system
     td = w.plan.total_depth
     system = CirculatingSystem(
@@ -427,6 +429,16 @@ def hydraulics(
         res = system.solve(q, rop=rop_ms, cuttings_density=w.cuttings_density)
     except ValueError as exc:  # a flow that cannot carry the ROP's cuttings
         raise typer.BadParameter(str(exc), param_hint="--flow") from None
+    p_rated = sc_h.rig.pumps.max_pressure
+    if res.standpipe_pressure > p_rated:
+        p_unit = _u("pressure", unit_system)
+        raise typer.BadParameter(
+            f"at {_fmt(q, 'flow_rate', unit_system)} {_u('flow_rate', unit_system)} the "
+            f"standpipe pressure would be {_fmt(res.standpipe_pressure, 'pressure', unit_system)}"
+            f" {p_unit}, over the pumps' {_fmt(p_rated, 'pressure', unit_system)} {p_unit}: "
+            "the rig cannot circulate it (rig.pumps.max_pressure in the scenario)",
+            param_hint="--flow",
+        )
     rh = w.bingham
     console.rule(f"[bold]Hydraulics of '{escape(w.name)}' at TD")
     console.print(
@@ -519,8 +531,12 @@ def hydraulics(
     # hole cleaning: Guo & Liu (2011) minimum velocity with Rubiandini's inclination factor
     from drillsim.analysis import hole_cleaning
 
-    if rpm is not None and not 0.0 <= rpm <= 1000.0:
-        raise typer.BadParameter(f"{rpm!r}; allowed 0 to 1000 rev/min", param_hint="--rpm")
+    if rpm is not None and not 0.0 < rpm <= 1000.0:
+        raise typer.BadParameter(
+            f"{rpm!r}; allowed over 0 to 1000 rev/min (the hole-cleaning check sizes the "
+            "cuttings by the bit's depth of cut per revolution)",
+            param_hint="--rpm",
+        )
     try:
         clean = hole_cleaning(sc_h, rop_ms, q, rpm, well=w)
     except ValueError as exc:

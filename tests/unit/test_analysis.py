@@ -16,6 +16,7 @@ from drillsim.analysis import hole_cleaning, string_loads
         ({"rop": 5e-3, "flow_rate": float("nan")}, "flow_rate"),
         ({"rop": 5e-3, "flow_rate": 10.0}, "flow_rate"),  # 600,000 L/min
         ({"rop": 5e-3, "rpm": -10.0}, "rpm"),
+        ({"rop": 5e-3, "rpm": 0.0}, "rpm"),  # the cuttings' size is 60 ROP / RPM
         ({"rop": 5e-3, "bit_depth": -5.0}, "bit_depth"),
         ({"rop": 5e-3, "cuttings_concentration": 0.0}, "cuttings_concentration"),
     ],

@@ -207,6 +207,20 @@ def test_hydraulics_refuses_a_flow_that_cannot_carry_the_cuttings():
     assert "Traceback" not in res.output
 
 
+def test_hydraulics_takes_its_stated_maximum_flow_and_names_a_zero_speed():
+    # "up to 12,000 L/min": 12,000 L/min converts to 0.2 m^3/s plus a rounding, once refused
+    # as outside the range; it is in it (and over the short rig's pumps, which say so)
+    top = runner.invoke(app, ["hydraulics", "short", "--flow", "12000 L/min"])
+    assert top.exit_code == 2 and "is outside" not in top.output
+    assert "over the pumps'" in _words(top.output) and "Traceback" not in top.output
+    over = runner.invoke(app, ["hydraulics", "short", "--flow", "12001 L/min"])
+    assert over.exit_code == 2 and "is outside" in _words(over.output)
+    # a zero rotary speed: the option's own error, not an argument the command does not have
+    still = runner.invoke(app, ["hydraulics", "--rpm", "0"])
+    assert still.exit_code == 2 and "depth of cut per revolution" in _words(still.output)
+    assert "cuttings_diameter" not in still.output
+
+
 def test_hydraulics_gives_the_bits_power_impact_and_optimum_nozzles():
     res = runner.invoke(app, ["hydraulics", "short"])
     assert res.exit_code == 0, res.output
