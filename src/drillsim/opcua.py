@@ -48,6 +48,7 @@ from datetime import datetime, timedelta
 from asyncua import Server, ua
 from asyncua.crypto.permission_rules import PermissionRuleset, User, UserRole
 
+from drillsim._validate import as_scalar
 from drillsim.interface import Measurements, RigState, SetpointError, Setpoints
 from drillsim.runner import SETPOINT_LIMITS
 
@@ -216,6 +217,8 @@ class RigServer:
         self.runner = runner
         self.url = url
         self.clock = clock
+        if realtime is not None:  # a pace of 0, below or NaN would run unpaced without a word
+            realtime = as_scalar("realtime", realtime, lo=0.0, lo_open=True, hi=1e7)
         self.realtime = realtime
         self.scenario_text = scenario_text
         self.server = Server(user_manager=_Users(user, password))

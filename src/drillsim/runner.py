@@ -37,6 +37,7 @@ from pathlib import Path
 
 import yaml
 
+from drillsim._validate import as_scalar
 from drillsim.automation import AutoDriller, RoadmapDriller
 from drillsim.engine import Simulator
 from drillsim.indicators import mse_unchecked
@@ -249,7 +250,8 @@ class Runner:
     store_dir : str or Path
         Folder of the run store.
     realtime : float, optional
-        Pace the run at this many times the wall clock (1 = live); as fast as possible if None.
+        Pace the run at this many times the wall clock (1 = live), in (0, 1e7]; as fast as
+        possible if None.
     progress : callable, optional
         Called as ``progress(simulator, measurements)`` about once a simulated minute.
     extra : dict, optional
@@ -279,6 +281,8 @@ class Runner:
         self.scenario: Scenario = load_scenario(scenario)
         sc = self.scenario
         self.controller = controller
+        if realtime is not None:  # a pace of 0, below or NaN would run unpaced without a word
+            realtime = as_scalar("realtime", realtime, lo=0.0, lo_open=True, hi=1e7)
         self.realtime = realtime
         self.progress = progress
         self.simulator = (
