@@ -10,6 +10,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
 from drillsim import units
 from drillsim.units import STANDARD_GRAVITY as G
@@ -34,7 +35,12 @@ def _show(table: Table) -> None:
     printed whole, for the terminal to wrap, rather than cropped at its edge.
     """
     for col in table.columns:
-        words = [w for cell in (col.header, *col.cells) for w in str(cell).split()]
+        # a cell's printed text, its markup ("[red]NO[/red]", an escaped "\\[m]") read
+        cells = (
+            Text.from_markup(c).plain if isinstance(c, str) else str(c)
+            for c in (col.header, *col.cells)
+        )
+        words = [w for cell in cells for w in cell.split()]
         col.min_width = max([len(w) for w in words] + [col.min_width or 0])
     console.print(table, crop=False)
 

@@ -45,6 +45,7 @@ from drillsim import units
         ("10 F", "length", 3.048),
         ("20 MPA", "pressure", 20e6),
         ("20 MPA.S", "viscosity", 0.02),
+        ("20 KNM", "torque", 20e3),
         ("10 PPG", "density", 10 * 0.45359237 / 3.785411784e-3),
         # ... while a unit whose case is its meaning keeps it
         ("20 mPa.s", "viscosity", 0.02),
