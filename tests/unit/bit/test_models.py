@@ -160,7 +160,8 @@ def test_pessier_torque_checks_the_speed_even_without_a_cutting_term():
 
     with pytest.raises(ValueError, match=r"^rpm must be finite"):
         pessier_torque(100e3, float("nan"), 50e6, 0.2159, 0.8)
-    # k = 0: the sliding-friction torque (d / 3) mu WOB alone, whatever the speed
+    # k = 0: the sliding-friction torque (d / 3) mu WOB alone, whatever the speed (1e-12:
+    # rounding only)
     assert float(pessier_torque(100e3, 120.0, 50e6, 0.2159, 0.8)) == pytest.approx(
         0.2159 / 3.0 * 0.8 * 100e3, rel=1e-12
     )

@@ -139,7 +139,9 @@ def test_wall_stresses_name_a_bad_argument_and_hold_the_yield_point_at_rest():
             f(1.0, 0.1, 0.02, -1.0)
         # at rest a Bingham fluid's wall holds its yield point: the limit of both laws as
         # the velocity goes to zero (slot: beta -> 1 as Se -> inf; pipe: the Newton root)
-        assert float(f(0.0, 0.1, 0.02, 5.0)) == pytest.approx(5.0, rel=1e-12)
+        assert float(f(0.0, 0.1, 0.02, 5.0)) == pytest.approx(5.0, rel=1e-12)  # rounding
+        # at 1e-7 m/s Se is 2.5e8, and the slot law is tau_0 (1 + 4 sqrt(1 / (2 Se))), 2e-4 above
+        # it; the pipe's Newton root is closer still: 1e-3 bounds both
         assert float(f(1e-7, 0.1, 0.02, 5.0)) == pytest.approx(5.0, rel=1e-3)
     # Newtonian (no yield point): the pipe's 8 eta V / d and the slot's 12 eta V / (D - d)
     assert float(buckingham_reiner_wall_stress(2.0, 0.1, 0.02, 0.0)) == pytest.approx(3.2)

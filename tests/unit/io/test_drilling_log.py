@@ -97,7 +97,7 @@ def test_las_with_its_units_in_capitals(tmp_path):
     # LAS files from logging units often write units in capitals: "F" for feet, "KLBF",
     # "KFT.LBF", "PSI", "F/HR", "GPM". Each is the same quantity as in lower case (the NIST
     # factors: ft = 0.3048 m, lbf = 4.4482216152605 N, psi = 6894.757293168 Pa, gal =
-    # 3.785411784e-3 m^3)
+    # 3.785411784e-3 m^3); 1e-12 relative is the conversion's rounding only
     import lasio
 
     las = lasio.LASFile()

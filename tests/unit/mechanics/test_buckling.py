@@ -91,7 +91,7 @@ def test_vertical_loads_by_hand_and_their_arguments_named():
     # N/m: (E I w^2)^(1/3) = 4,093.6 N
     base = (207e9 * 4.9e-6 * 260.0**2) ** (1.0 / 3.0)
     sin, hel = vertical_buckling_loads(207e9, 4.9e-6, 260.0)
-    assert float(sin) == pytest.approx(2.55 * base, rel=1e-12)
+    assert float(sin) == pytest.approx(2.55 * base, rel=1e-12)  # 1e-12: rounding only
     assert float(hel) == pytest.approx(5.55 * base, rel=1e-12)
     with pytest.raises(ValueError, match=r"^buoyed_weight must be"):
         vertical_buckling_loads(207e9, 4.9e-6, float("nan"))
