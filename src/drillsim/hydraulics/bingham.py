@@ -135,11 +135,16 @@ def buckingham_reiner_wall_stress(
 def _wall_args(velocity, diameter, plastic_viscosity, yield_point, diameter_name):
     v = as_array("velocity", velocity, lo=0.0, unit="m/s", ndim=None)
     d = as_array(diameter_name, diameter, lo=0.0, lo_open=True, hi=2.0, unit="m", ndim=None)
+    return (v, d, *_mud_args(plastic_viscosity, yield_point))
+
+
+def _mud_args(plastic_viscosity, yield_point):
+    """The mud's plastic viscosity [Pa.s], in (0, 1], and yield point [Pa], in [0, 200]."""
     eta = as_array(
         "plastic_viscosity", plastic_viscosity, lo=0.0, lo_open=True, hi=1.0, unit="Pa.s", ndim=None
     )
     tau0 = as_array("yield_point", yield_point, lo=0.0, hi=200.0, unit="Pa", ndim=None)
-    return v, d, eta, tau0
+    return eta, tau0
 
 
 def _buckingham_reiner(velocity, diameter, plastic_viscosity, yield_point, *, exact=True):
@@ -212,8 +217,7 @@ def _flow(geometry, flow_rate, area, dh, length, density, pv, yp, roughness):
     q = as_array("flow_rate", flow_rate, lo=0.0, unit="m^3/s", ndim=None)
     L = as_array("length", length, lo=0.0, unit="m", ndim=None)
     rho = as_array("density", density, lo=500.0, hi=3000.0, unit="kg/m^3", ndim=None)
-    eta = as_array("plastic_viscosity", pv, lo=0.0, lo_open=True, hi=1.0, unit="Pa.s", ndim=None)
-    tau0 = as_array("yield_point", yp, lo=0.0, hi=200.0, unit="Pa", ndim=None)
+    eta, tau0 = _mud_args(pv, yp)
     k = as_array("roughness", roughness, lo=0.0, hi=0.05, unit="m", ndim=None)
     q, area, dh, L, rho, eta, tau0, k = np.broadcast_arrays(q, area, dh, L, rho, eta, tau0, k)
     v = q / area

@@ -64,12 +64,18 @@ _VERTICAL_SIN = 2.55
 _VERTICAL_HEL = 5.55
 
 
-def _args(youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance):
+def _beam_args(youngs_modulus, moment_of_inertia, buoyed_weight):
+    """The pipe's E [Pa], I [m^4] and buoyed weight [N/m], checked > 0."""
     e = as_array("youngs_modulus", youngs_modulus, lo=0.0, lo_open=True, unit="Pa", ndim=None)
     i = as_array(
         "moment_of_inertia", moment_of_inertia, lo=0.0, lo_open=True, unit="m^4", ndim=None
     )
     w = as_array("buoyed_weight", buoyed_weight, lo=0.0, lo_open=True, unit="N/m", ndim=None)
+    return e, i, w
+
+
+def _args(youngs_modulus, moment_of_inertia, buoyed_weight, inclination, radial_clearance):
+    e, i, w = _beam_args(youngs_modulus, moment_of_inertia, buoyed_weight)
     inc = as_array("inclination", inclination, lo=0.0, hi=180.0, unit="deg", ndim=None)
     r = as_array("radial_clearance", radial_clearance, lo=0.0, lo_open=True, unit="m", ndim=None)
     return np.broadcast_arrays(e, i, w, inc, r)
@@ -97,12 +103,7 @@ def vertical_buckling_loads(youngs_modulus, moment_of_inertia, buoyed_weight):
     >>> [round(float(x)) for x in vertical_buckling_loads(207e9, 4.9e-6, 260.0)]
     [10437, 22716]
     """
-    e = as_array("youngs_modulus", youngs_modulus, lo=0.0, lo_open=True, unit="Pa", ndim=None)
-    i = as_array(
-        "moment_of_inertia", moment_of_inertia, lo=0.0, lo_open=True, unit="m^4", ndim=None
-    )
-    w = as_array("buoyed_weight", buoyed_weight, lo=0.0, lo_open=True, unit="N/m", ndim=None)
-    return _vertical(e, i, w)
+    return _vertical(*_beam_args(youngs_modulus, moment_of_inertia, buoyed_weight))
 
 
 def _vertical(e, i, w):
