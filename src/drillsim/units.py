@@ -232,7 +232,8 @@ _MIXED_FRACTION = re.compile(
 # Units written in capitals, as LAS headers and mud-logging exports write them ("KLBF", "PSI",
 # "F/HR", "KFT.LBF", "M" for metres): read by their lower-case spelling, and only when the
 # whole unit is in capitals, so that a unit whose case is its meaning keeps it ("mPa.s" is
-# not "MPa.s", "M" alone in capitals is the log's metre, not pint's molar)
+# not "MPa.s", "M" alone in capitals is the log's metre, not pint's molar). The spellings of
+# _ALIASES are found in capitals already, through their lower case
 _CAPITALS = {
     "m": "m",
     "mm": "mm",
@@ -269,9 +270,7 @@ _CAPITALS = {
     "psi": "psi",
     "kpsi": "kpsi",
     "m/h": "m/h",
-    "m/hr": "m/h",
     "ft/h": "ft/h",
-    "ft/hr": "ft/h",
     "f/h": "ft/h",
     "f/hr": "ft/h",
     "m/min": "m/min",
@@ -281,15 +280,10 @@ _CAPITALS = {
     "gpm": "gpm",
     "bpm": "bpm",
     "l/min": "L/min",
-    "m3/min": "m**3/min",
-    "m3/h": "m**3/h",
-    "m3/s": "m**3/s",
     "ppg": "ppg",
     "lb/gal": "ppg",
     "sg": "sg",
     "g/cc": "g/cm**3",
-    "g/cm3": "g/cm**3",
-    "kg/m3": "kg/m**3",
     "cp": "cP",
     "mpa.s": "mPa*s",
     "kw": "kW",
@@ -297,8 +291,6 @@ _CAPITALS = {
     "deg": "degree",
     "degc": "degC",
     "degf": "degF",
-    "deg/30m": "deg_per_30m",
-    "deg/100ft": "deg_per_100ft",
 }
 
 

@@ -86,7 +86,11 @@ def total_flow_area(nozzle_diameters) -> float:
     return float(np.sum(math.pi / 4.0 * d * d))
 
 
-def bit_nozzle_pressure_drop(flow_rate, density, total_flow_area, discharge_coefficient=0.95):
+#: The discharge coefficient of drilling-bit nozzles [-] (Bourgoyne et al. 1986, eq. 4.88).
+NOZZLE_CD = 0.95
+
+
+def bit_nozzle_pressure_drop(flow_rate, density, total_flow_area, discharge_coefficient=NOZZLE_CD):
     """Pressure drop across the bit nozzles ``rho Q^2 / (2 C_d^2 TFA^2)`` [Pa].
 
     Parameters
@@ -108,7 +112,7 @@ def bit_nozzle_pressure_drop(flow_rate, density, total_flow_area, discharge_coef
     return float(out) if out.ndim == 0 else out
 
 
-def _nozzle_drop(q: float, rho: float, area: float, cd: float = 0.95) -> float:
+def _nozzle_drop(q: float, rho: float, area: float, cd: float = NOZZLE_CD) -> float:
     """:func:`bit_nozzle_pressure_drop` of floats, unchecked (the same arithmetic)."""
     return rho * q * q / (2.0 * cd * cd * area * area)
 
@@ -151,7 +155,8 @@ def _cuttings_head(concentration, cuttings_density, mud_density, vertical_height
     return concentration * (cuttings_density - mud_density) * G * vertical_height
 
 
-#: The largest volume fraction of cuttings in the annulus [-]: a packed bed of cuttings.
+#: The largest volume fraction of cuttings in the annulus [-]: a packed bed of cuttings
+#: (random close packing of spheres is 0.64; angular cuttings pack looser).
 _PACKED = 0.6
 
 
@@ -361,7 +366,7 @@ def standpipe_kernel(
         )
     )  # fmt: skip
     surface = surface_coefficient * rho * (q * q)
-    bit = rho * q * q / (2.0 * 0.95 * 0.95 * nozzle_area * nozzle_area) if q > 0 else 0.0
+    bit = rho * q * q / (2.0 * NOZZLE_CD * NOZZLE_CD * nozzle_area * nozzle_area) if q > 0 else 0.0
     phi = 0.0
     if q > 0:
         made = rop * math.pi / 4.0 * hole_bit * hole_bit
