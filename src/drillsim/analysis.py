@@ -124,6 +124,7 @@ def string_loads(
     if not design_factor >= 1.0:
         raise ValueError(f"design_factor must be >= 1, got {design_factor!r}")
     wob = as_scalar("wob", wob, lo=0.0, hi=2e6, unit="N")
+    # twice the largest top drives' continuous torque (about 100 kN.m, 75 kft.lbf)
     tob = as_scalar("tob", tob, lo=0.0, hi=2e5, unit="N.m")
     w = assemble(sc) if well is None else well
     depth = w.plan.total_depth if bit_depth is None else float(bit_depth)
@@ -230,8 +231,7 @@ def hole_cleaning(
     step = sc.roadmap_at(depth)
     q = float(step.flow_rate if flow_rate is None else flow_rate)
     n = float(step.rpm if rpm is None else rpm)
-    if not 0.0 < q <= 1.0:  # the setpoints' range (60,000 L/min at most)
-        raise ValueError(f"flow_rate must be in (0, 1] m^3/s, got {q!r}")
+    as_scalar("flow_rate", q, lo=0.0, lo_open=True, hi=1.0, unit="m^3/s")  # the setpoints'
     if not 0.0 < n <= 1000.0:
         raise ValueError(
             f"rpm must be in (0, 1000] rev/min, got {n!r}: the cuttings are sized by the bit's "

@@ -395,6 +395,7 @@ def hydraulics(
         total_flow_area,
         tripping_check,
     )
+    from drillsim.hydraulics.circulation import MAX_FLOW_RATE
 
     if unit_system not in units.SYSTEMS:
         raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
@@ -407,7 +408,7 @@ def hydraulics(
     except units.UnitError as exc:
         raise typer.BadParameter(str(exc)) from None
     for name, value, lo, hi, unit, shown in (
-        ("--flow", q, 0.0, 0.2, "m^3/s", "12,000 L/min"),
+        ("--flow", q, 0.0, MAX_FLOW_RATE, "m^3/s", "12,000 L/min"),
         ("--rop", rop_ms, 0.0, 0.1, "m/s", "360 m/h"),
         ("--margin", margin_emw, 0.0, 500.0, "kg/m^3", "0.5 sg"),
     ):
@@ -418,7 +419,7 @@ def hydraulics(
                 f"{value:.6g} {unit} is outside {bracket}{lo:g}, {hi:g}] {unit} (up to {shown})",
                 param_hint=name,
             )
-    q = min(q, 0.2)  # the maximum written in L/min converts a rounding over it
+    q = min(q, MAX_FLOW_RATE)  # the maximum written in L/min converts a rounding over it
     sysu = unit_system
     td = w.plan.total_depth
     system = CirculatingSystem(

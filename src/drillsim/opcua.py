@@ -218,6 +218,7 @@ class RigServer:
         self.url = url
         self.clock = clock
         if realtime is not None:  # a pace of 0, below or NaN would run unpaced without a word
+            # (1e7: a thousand times faster than the loop can go, so a typo rather than a pace)
             realtime = as_scalar("realtime", realtime, lo=0.0, lo_open=True, hi=1e7)
         self.realtime = realtime
         self.scenario_text = scenario_text

@@ -86,6 +86,10 @@ def total_flow_area(nozzle_diameters) -> float:
     return float(np.sum(math.pi / 4.0 * d * d))
 
 
+#: The largest flow rate a circulating system is solved at [m^3/s] (12,000 L/min, several
+#: times any rig's pumps).
+MAX_FLOW_RATE = 0.2
+
 #: The discharge coefficient of drilling-bit nozzles [-] (Bourgoyne et al. 1986, eq. 4.88).
 NOZZLE_CD = 0.95
 
@@ -847,7 +851,11 @@ class CirculatingSystem:
         motor's load's, are computed every call. ``check=False`` skips the argument checks for
         a caller that has made them (the simulator's per-step call).
         """
-        q = as_scalar("flow_rate", flow_rate, lo=0.0, hi=0.2, unit="m^3/s") if check else flow_rate
+        q = (
+            as_scalar("flow_rate", flow_rate, lo=0.0, hi=MAX_FLOW_RATE, unit="m^3/s")
+            if check
+            else flow_rate
+        )
         fields = self._result_fields(q)
         drive, phi, cut = self._load_terms(q, rop, cuttings_density, transport_ratio, check)
         # built from the fields this flow rate shares, without the frozen dataclass's
