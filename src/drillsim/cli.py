@@ -1355,7 +1355,7 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
         from drillsim.opcua import RigServer
     except ImportError as exc:
         console.print(
-            f"[red]the OPC UA server needs: pip install {escape(repr('drillsim[opcua]'))} "
+            f"[red]the OPC UA server needs: pip install 'drillsim\\[opcua]' "
             f"({escape(str(exc.name))})"
         )
         raise typer.Exit(2) from None
@@ -1541,7 +1541,7 @@ def serve(
         from drillsim.display.session import LiveSession, ReplaySession
     except ImportError as exc:
         console.print(
-            f"[red]the display needs its extra: pip install {escape(repr('drillsim[display]'))} "
+            f"[red]the display needs its extra: pip install 'drillsim\\[display]' "
             f"({escape(str(exc.name))})"
         )
         raise typer.Exit(2) from None
