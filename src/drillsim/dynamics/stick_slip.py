@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -479,11 +480,14 @@ def severity_grid(
                 _severity_of(b, float(r[j]), settle) for b, (_, j) in zip(speeds, part, strict=True)
             ]
 
-        with ThreadPoolExecutor(max_workers=len(parts)) as pool:
-            for part, found in zip(parts, pool.map(lanes, parts), strict=True):
-                for ij, s in zip(part, found, strict=True):
-                    sev[ij] = s
-                    _remember(keys[ij], s)
+        # the calling thread takes the first share, the process's pool the others: no
+        # thread started per grid, and no wait for a new thread to get the interpreter
+        others = [_workers(len(parts) - 1).submit(lanes, part) for part in parts[1:]]
+        found = [lanes(parts[0])] + [f.result() for f in others]
+        for part, values in zip(parts, found, strict=True):
+            for ij, s in zip(part, values, strict=True):
+                sev[ij] = s
+                _remember(keys[ij], s)
         return sev
 
     def one(ij):
@@ -498,7 +502,28 @@ def severity_grid(
             contact_torque=contact_torque,
         )
 
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        for ij, s in zip(todo, pool.map(one, todo), strict=True):
-            sev[ij] = s
+    for ij, s in zip(todo, _workers(threads).map(one, todo), strict=True):
+        sev[ij] = s
     return sev
+
+
+_POOL: tuple | None = None  # (pid, threads, executor), made at the first grid
+_POOL_LOCK = threading.Lock()
+
+
+def _workers(threads: int) -> ThreadPoolExecutor:
+    """The process's pool for the grid's points, of ``threads`` threads at least.
+
+    Kept between grids: starting two threads for each grid cost about 2.5 ms, up to the
+    interpreter's switch interval, while the new thread waited for the running one to yield.
+    A forked child (a sweep's worker) makes its own: threads do not survive a fork.
+    """
+    global _POOL
+    with _POOL_LOCK:
+        pid = os.getpid()
+        if _POOL is None or _POOL[0] != pid or _POOL[1] < threads:
+            # the old pool's threads end when their queue is empty (not waited for here)
+            if _POOL is not None and _POOL[0] == pid:
+                _POOL[2].shutdown(wait=False)
+            _POOL = (pid, max(threads, 1), ThreadPoolExecutor(max(threads, 1), "drillsim-sss"))
+        return _POOL[2]

@@ -88,6 +88,59 @@ def test_the_threaded_grid_is_the_serial_points_exactly():
     assert grid.max() > grid.min()  # a grid that spans smooth and stick-slip points
 
 
+def test_grids_asked_from_several_threads_at_once_are_each_the_serial_points():
+    # the pool is the process's, shared by whoever asks: four threads asking at once (a
+    # sweep's runs in one worker) each get their own points, none lost or swapped
+    import threading
+
+    w, model = well_model()
+    rpm = np.array([50.0, 160.0])
+    wobs = [(61e3, 221e3), (62e3, 222e3), (63e3, 223e3), (64e3, 224e3)]  # new points each
+    grids = {}
+
+    def ask(k):
+        laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in wobs[k]]
+        grids[k] = severity_grid(model, laws, rpm, workers=2)
+
+    threads = [threading.Thread(target=ask, args=(k,)) for k in range(len(wobs))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120.0)
+    assert sorted(grids) == list(range(len(wobs)))
+    for k, pair in enumerate(wobs):
+        laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in pair]
+        serial = [[simulated_severity(model, law, r) for r in rpm] for law in laws]
+        assert np.array_equal(grids[k], np.array(serial))
+
+
+def _grid_in_child(queue):
+    w, model = well_model()
+    laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in (71e3, 231e3)]
+    queue.put(severity_grid(model, laws, np.array([50.0, 160.0]), workers=2).tolist())
+
+
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # 3.12+: fork of a threaded process
+def test_a_forked_child_computes_its_grid_after_the_parent_made_its_pool():
+    # threads do not survive a fork: a child that used the parent's pool would wait forever
+    import multiprocessing
+
+    w, model = well_model()
+    laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in (70e3, 230e3)]
+    severity_grid(model, laws, np.array([50.0, 160.0]), workers=2)  # the parent's pool
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    child = ctx.Process(target=_grid_in_child, args=(queue,))
+    child.start()
+    child.join(timeout=60.0)  # a point takes milliseconds; a hung child never returns
+    if child.is_alive():
+        child.kill()
+    assert child.exitcode == 0
+    laws = [BitRockFriction(x, w.bit_diameter, 1.0, 0.6, 30.0) for x in (71e3, 231e3)]
+    serial = [[simulated_severity(model, law, r) for r in (50.0, 160.0)] for law in laws]
+    assert queue.get(timeout=5.0) == serial
+
+
 def test_a_point_asked_again_is_the_point_simulated_before(monkeypatch):
     # once per process: the same chain, laws and speed give the severity simulated the first
     # time, without simulating again; a chain or a law that differs in any value is its own
