@@ -66,10 +66,10 @@ def _median(values) -> float:
     return s[h] if len(s) % 2 else (s[h - 1] + s[h]) / 2.0
 
 
-def _column_medians(rows) -> np.ndarray:
+def _column_medians(rows) -> tuple:
     """The median of each column of a sequence of equal-length tuples (``np.median(...,
-    axis=0)``)."""
-    return np.array([_median(col) for col in zip(*rows, strict=True)])
+    axis=0)``), as floats."""
+    return tuple([_median(col) for col in zip(*rows, strict=True)])
 
 
 CLASSES = ("normal", "formation_harder", "formation_softer", "wear_or_balling", "vibration")
@@ -146,7 +146,7 @@ class DysfunctionClassifier:
         """Forget the baseline and the history."""
         self._recent: deque = deque(maxlen=self.window)
         self._base: list = []
-        self._base_med: np.ndarray | None = None
+        self._base_med: tuple | None = None
         self._label = "normal"
         self._candidate = "normal"
         self._count = 0
@@ -188,10 +188,17 @@ class DysfunctionClassifier:
             return self._last
         # every 10 s of drilling, on 30 samples: the medians on floats, not arrays
         med = _column_medians(self._recent)
-        rel = med / self._base_med - 1.0
-        m0 = float(med[0])
+        # on floats, element by element: numpy's arithmetic on the 5 medians without arrays
+        # (a zero baseline, from infinite readings, divided as numpy divides: inf or NaN)
+        rel = tuple(
+            [
+                m / b - 1.0 if b != 0.0 else float(np.float64(m) / b - 1.0)
+                for m, b in zip(med, self._base_med, strict=True)
+            ]
+        )
+        m0 = med[0]
         mad = _median([abs(row[0] - m0) for row in self._recent])
-        cv = 1.4826 * mad / med[0]
+        cv = 1.4826 * mad / m0
         raw = self._raw_label(rel, cv)
         if raw == self._candidate:
             self._count += 1
@@ -201,7 +208,7 @@ class DysfunctionClassifier:
             self._label = raw
             if raw in ("formation_harder", "formation_softer"):
                 # the new rock is the new normal: re-baseline on the current window
-                self._base_med = med.copy()
+                self._base_med = med
         evidence = {
             "mse": float(rel[0]),
             "ds": float(rel[1]),
@@ -218,7 +225,7 @@ class DysfunctionClassifier:
         self._last = Diagnosis(self._label, raw, evidence)
         return self._last
 
-    def _raw_label(self, rel: np.ndarray, cv: float) -> str:
+    def _raw_label(self, rel: tuple, cv: float) -> str:
         up, down = self.change_threshold, -self.change_threshold
         mse, ds, ratio, doc, rop = rel
         if cv > self.vibration_cv and mse > up and ratio > self.steady_threshold:
