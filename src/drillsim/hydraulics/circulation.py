@@ -80,9 +80,22 @@ class SurfaceEquipment:
         return self.coefficient * density * np.square(flow_rate)
 
 
+#: The largest bit nozzle [m]: 2 in, past the 32/32 in of the largest jet nozzles made
+#: (sizes run 7/32 to 32/32 in; API RP 13D).
+MAX_NOZZLE_DIAMETER = 0.05
+
+
 def total_flow_area(nozzle_diameters) -> float:
-    """Total flow area of bit nozzles [m^2] from their diameters [m]."""
-    d = as_array("nozzle_diameters", nozzle_diameters, lo=0.0, lo_open=True, hi=0.05, unit="m")
+    """Total flow area of bit nozzles [m^2] from their diameters [m], each in
+    (0, :data:`MAX_NOZZLE_DIAMETER`]."""
+    d = as_array(
+        "nozzle_diameters",
+        nozzle_diameters,
+        lo=0.0,
+        lo_open=True,
+        hi=MAX_NOZZLE_DIAMETER,
+        unit="m",
+    )
     return float(np.sum(math.pi / 4.0 * d * d))
 
 

@@ -12,6 +12,7 @@ import math
 from typing import Annotated, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     BeforeValidator,
     ConfigDict,
@@ -23,6 +24,7 @@ from pydantic import (
 )
 
 from drillsim import units
+from drillsim.hydraulics.circulation import MAX_NOZZLE_DIAMETER
 
 SCHEMA_VERSION = 1
 
@@ -271,11 +273,25 @@ class MotorSpec(_Model):
         return self
 
 
+def _nozzle_size(d: float) -> float:
+    if not 0.0 < d <= MAX_NOZZLE_DIAMETER:
+        # a bare number is metres, as everywhere in the file; nozzles are sized in 32nds of
+        # an inch, and a bare "14" meant 14/32 in
+        raise ValueError(
+            f"a nozzle is in (0, {MAX_NOZZLE_DIAMETER * 1e3:g} mm], got {d:g} m -- write its "
+            f"size with the unit, e.g. '14/32 in'"
+        )
+    return d
+
+
+Nozzle = Annotated[Diameter, AfterValidator(_nozzle_size)]
+
+
 class BitSpec(_Model):
     diameter: Diameter = Field(gt=0.0, le=1.0)
     aggressiveness: float = Field(0.8, gt=0.0, le=5.0)
     efficiency: float = Field(0.35, gt=0.0, le=1.0)
-    nozzles: list[Diameter] = Field(min_length=1)
+    nozzles: list[Nozzle] = Field(min_length=1)
     wear_coefficient: float = Field(
         5e-4,
         ge=0.0,
@@ -590,8 +606,14 @@ class Scenario(_Model):
         md = [r.from_md for r in self.roadmap]
         if md[0] != 0.0 or any(b <= a for a, b in itertools.pairwise(md)):
             raise ValueError("roadmap from_md must start at 0 and increase")
-        if [f.top_tvd for f in self.formations] != sorted(f.top_tvd for f in self.formations):
-            raise ValueError("formations must be listed from the top down")
+        for i, (a, b) in enumerate(itertools.pairwise(self.formations)):
+            if b.top_tvd <= a.top_tvd:
+                # equal tops: the upper formation would have no thickness and never be drilled
+                raise ValueError(
+                    f"formations must be listed from the top down, each below the one above: "
+                    f"formations[{i + 1}] ({b.name}) has top_tvd {b.top_tvd:g} m, not below "
+                    f"formations[{i}] ({a.name}) at {a.top_tvd:g} m"
+                )
         pumps = self.rig.pumps.max_flow
         for i, r in enumerate(self.roadmap):
             if r.flow_rate > pumps * (1.0 + 1e-9):

@@ -237,3 +237,28 @@ def test_fann_readings_are_finite_in_range_and_rise_with_speed(fann, match):
     data["mud"]["fann"] = fann
     with pytest.raises(ScenarioError, match=match):
         load_scenario(data)
+
+
+def test_a_bare_nozzle_size_is_refused_with_the_unit_to_write():
+    # a bare number is metres, as everywhere in the file: "14" for 14/32 in was read as a
+    # 14 m nozzle and ended in a traceback of the hydraulics
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["bit"]["nozzles"] = [14, "14/32 in", "0 in"]
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    paths = dict(info.value.errors)
+    assert "got 14 m -- write its size with the unit, e.g. '14/32 in'" in paths["bit.nozzles[0]"]
+    assert "bit.nozzles[1]" not in paths
+    assert "(0, 50 mm], got 0 m" in paths["bit.nozzles[2]"]
+    data["bit"]["nozzles"] = ["32/32 in", "12 mm"]  # the largest made, and metric sizes
+    assert load_scenario(data).bit.nozzles == pytest.approx([0.0254, 0.012])
+
+
+def test_formations_with_the_same_top_are_refused_by_name():
+    # the upper one would have no thickness and never be drilled
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["formations"][1]["top_tvd"] = data["formations"][0]["top_tvd"]
+    with pytest.raises(ScenarioError, match=r"formations\[1\] \(Sand\) has top_tvd 0 m, not below"):
+        load_scenario(data)
+    data["formations"][1]["top_tvd"] = "1 m"  # a metre of shale is a formation
+    assert load_scenario(data).formations[1].top_tvd == 1.0
