@@ -45,6 +45,7 @@ import pandas as pd
 from scipy import optimize
 
 from drillsim.rig_states import ObservedState, RigStateThresholds, classify_rig_states
+from drillsim.scenario.schema import MAX_UCS, MIN_UCS
 
 __all__ = ["Calibration", "Estimate", "calibrate"]
 
@@ -150,7 +151,7 @@ class Calibration:
             spec = f.model_dump(mode="json")
             spec["name"] = f"{f.name} at {row['depth [m]']:.0f} m MD"
             spec["top_tvd"] = round(float(row["top_tvd [m]"]), 2)
-            spec["ucs"] = round(float(min(max(row["ucs [Pa]"], 1e5), 4e8)), -3)
+            spec["ucs"] = round(float(min(max(row["ucs [Pa]"], MIN_UCS), MAX_UCS)), -3)
             out.append(spec)
         if out:
             out[0]["top_tvd"] = 0.0

@@ -60,7 +60,11 @@ def _unit_of(loc) -> str:
                     model = c
     if field is None:
         return ""
-    for meta in field.metadata:
+    # an optional quantity (``Rop | None``) keeps its unit in the union's annotated member
+    metadata = [*field.metadata]
+    for cand in getattr(field.annotation, "__args__", ()):
+        metadata.extend(getattr(cand, "__metadata__", ()))
+    for meta in metadata:
         desc = getattr(meta, "json_schema", None)
         if isinstance(desc, dict) and "[" in desc.get("description", ""):
             return desc["description"].split("[", 1)[1].split(",", 1)[0]

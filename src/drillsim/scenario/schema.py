@@ -24,6 +24,7 @@ from pydantic import (
 )
 
 from drillsim import units
+from drillsim.drillstring import Component
 from drillsim.hydraulics.circulation import MAX_NOZZLE_DIAMETER
 
 SCHEMA_VERSION = 1
@@ -143,11 +144,16 @@ CLEANING_ROP = {
 }
 
 
+#: The rock strengths a formation takes [Pa]: from the softest clays (0.1 MPa; a bare number is
+#: pascals, and "12" for 12 MPa is refused) to the hardest igneous rock.
+MIN_UCS, MAX_UCS = 0.1e6, 400e6
+
+
 class FormationSpec(_Model):
     name: str
     top_tvd: Length = Field(ge=0.0, le=MAX_DEPTH)
     rock: str = "sandstone"
-    ucs: Stress = Field(gt=0.0, le=400e6)
+    ucs: Stress = Field(ge=MIN_UCS, le=MAX_UCS)
     friction_angle: Angle = Field(30.0, ge=0.0, lt=60.0)
     pore_gradient: Density = Field(1030.0, ge=800.0, le=2600.0)
     fracture_gradient: Density = Field(1800.0, ge=800.0, le=3000.0)
@@ -195,6 +201,15 @@ class FormationSpec(_Model):
         return self
 
 
+#: A component's weight in air per length over that of its steel section, tool joints
+#: included [-]: aluminium drill pipe on steel tool joints weighs about 0.4 of it, a bit sub
+#: 0.8, pipe and collars about 1, heavy-weight pipe and motors (a rotor inside the housing)
+#: 1.1-1.3; the bounds leave room either side for tools not listed. A misread unit is off
+#: by a factor of 9.8 (kg/m) or 14.6 (lbf/ft).
+LINEAR_WEIGHT_RATIO = (0.3, 4.0)
+_JOINT_LENGTH = Component.__dataclass_fields__["joint_length"].default
+
+
 class ComponentSpec(_Model):
     kind: Literal["bit", "bha", "motor", "rss", "mwd", "collar", "hwdp", "drill_pipe"]
     name: str = ""
@@ -214,6 +229,32 @@ class ComponentSpec(_Model):
     tool_joint_makeup_torque: Torque | None = Field(
         None, gt=0.0, le=2e5, description="recommended make-up torque of the tool joint [N.m]"
     )
+
+    @model_validator(mode="after")
+    def _weight_of_the_section(self):
+        # a weight far from the steel section's is a unit misread: "91" for 91 lbf/ft is
+        # 91 N/m, a fifteenth of the collar's steel
+        if self.linear_weight is None or self.tool_joint_length >= _JOINT_LENGTH:
+            return self  # (a tool joint longer than a joint is refused when assembled)
+        steel = Component(
+            "bha",
+            self.od,
+            self.id,
+            self.length,
+            tool_joint_od=self.tool_joint_od,
+            tool_joint_id=self.tool_joint_id,
+            tool_joint_length=self.tool_joint_length,
+        ).weight_in_air
+        lo, hi = LINEAR_WEIGHT_RATIO
+        ratio = self.linear_weight / steel
+        if not lo <= ratio <= hi:
+            raise ValueError(
+                f"linear_weight ({self.linear_weight:,.1f} N/m) is {ratio:.2g} times the weight "
+                f"of the component's steel section ({steel:,.0f} N/m in air); a component "
+                f"weighs {lo:g} to {hi:g} times that (steel pipe and collars about 1) -- a "
+                f"bare number is N/m: write the unit, e.g. '22.6 lbf/ft'"
+            )
+        return self
 
     @field_validator("id")
     @classmethod

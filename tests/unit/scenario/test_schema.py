@@ -262,3 +262,40 @@ def test_formations_with_the_same_top_are_refused_by_name():
         load_scenario(data)
     data["formations"][1]["top_tvd"] = "1 m"  # a metre of shale is a formation
     assert load_scenario(data).formations[1].top_tvd == 1.0
+
+
+def test_a_weight_far_from_the_steel_section_is_refused_as_a_misread_unit():
+    # "91" for the collar's 91 lbf/ft is 91 N/m, 0.07 times its steel section (6.5 x 2.8125 in:
+    # 0.0174 m^2 x 7850 kg/m^3 x g = 1,340 N/m); the weight of the section itself is taken
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["drill_string"]["components"][3]["linear_weight"] = 91
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    msg = dict(info.value.errors)["drill_string.components[3]"]
+    assert "linear_weight (91.0 N/m) is 0.068 times" in msg
+    assert "steel section (1,340 N/m in air)" in msg and "'22.6 lbf/ft'" in msg
+    # aluminium pipe on steel tool joints (0.4 of the steel) and heavy-weight pipe are taken
+    for weight in ("1340 N/m", "536 N/m", "130 lbf/ft"):
+        data["drill_string"]["components"][3]["linear_weight"] = weight
+        assert load_scenario(data).drill_string.components[3].linear_weight > 0
+    data["drill_string"]["components"][3]["linear_weight"] = "400 N/m"  # 0.2985: under 0.3
+    with pytest.raises(ScenarioError, match=r"is 0\.3 times"):
+        load_scenario(data)
+
+
+def test_a_rock_strength_below_the_softest_clay_is_refused_with_its_unit():
+    # a bare number is pascals: "12" for 12 MPa drilled a 12 Pa rock at the rig's ROP limit
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["formations"][0]["ucs"] = 12
+    with pytest.raises(ScenarioError, match=r"greater than or equal to 100000 Pa \(got 12"):
+        load_scenario(data)
+
+
+def test_an_optional_quantity_out_of_range_names_its_unit():
+    # rop_max is optional (Rop | None): its unit had been left out of the range error
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0]["rop_max"] = 90
+    with pytest.raises(
+        ScenarioError, match=r"rop_max: Input should be less than or equal to 0\.5 m/s"
+    ):
+        load_scenario(data)
