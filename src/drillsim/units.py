@@ -222,6 +222,8 @@ _ALIASES = {
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.
 _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+# a comma between digits: a thousands separator or a decimal comma, which the number stops at
+_SEPARATOR = re.compile(r"^,\s*\d")
 # "8 1/2 in", "8-1/2 in", "13/32 in": the fractions of tubular and nozzle sizes (the hyphen
 # between the whole and the fraction is the usual US spelling: "12-1/4 in hole")
 _MIXED_FRACTION = re.compile(
@@ -462,7 +464,9 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
         unit = default_unit if default_unit is not None else target
     else:
         frac = _MIXED_FRACTION.match(str(text))
-        if frac is not None and int(frac.group(3)) > 0:
+        if frac is not None and int(frac.group(3)) == 0:
+            raise UnitError(f"{kind}: {text!r} is a fraction over zero")
+        if frac is not None:
             whole = int(frac.group(1)) if frac.group(1) else 0
             part = int(frac.group(2)) / int(frac.group(3))
             value = whole - part if whole < 0 else whole + part
@@ -473,6 +477,12 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
                 raise UnitError(f"{kind}: cannot read {text!r} as a number followed by a unit")
             value = float(match.group(1))
             unit = match.group(2) or (default_unit if default_unit is not None else target)
+            if _SEPARATOR.match(unit):
+                # "1,200 m" is 1200 m in one country and 1.2 m in another: neither is guessed
+                raise UnitError(
+                    f"{kind}: {text!r}: write the number with a decimal point and no thousands "
+                    f"separator (1200 m, 1.2 m)"
+                )
     if not math.isfinite(value):
         raise UnitError(f"{kind}: {text!r} is not a finite number")
     try:

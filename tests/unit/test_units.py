@@ -96,6 +96,11 @@ def test_temperature_offset():
         ("abc", "length", "cannot read"),
         ("nan m", "length", "cannot read"),
         ("3 m", "colour", "unknown quantity kind"),
+        # a comma is a thousands separator in one country and a decimal comma in another:
+        # neither is guessed (it had read as a unit with a "scaling factor")
+        ("1,200 m", "length", "decimal point and no thousands separator"),
+        ("1,5 m", "length", "decimal point and no thousands separator"),
+        ("8 1/0 in", "diameter", "a fraction over zero"),
     ],
 )
 def test_bad_units_are_clear_errors(text, kind, message):
