@@ -496,7 +496,7 @@ class AutoDriller:
         rock = self._rock
         if rock.formation is None or m.hole_depth - rock.tvd_md >= 0.2:
             rock.tvd_md = m.hole_depth
-            tvd = float(self.directional.project_to_bit(m)[0][2])
+            tvd = self.directional.bit_tvd(m)
             formation = formation_at(self.prognosis, tvd)
             if rock.formation is None:
                 self._enter_formation(formation, m, road)

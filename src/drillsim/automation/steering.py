@@ -20,7 +20,7 @@ import numpy as np
 
 from drillsim.bit.steerability import torsional_windup
 from drillsim.directional.control import PIAttitudeController, SteeringAreas
-from drillsim.directional.response import advance_direction
+from drillsim.directional.response import advance_direction, turn_kernel
 from drillsim.directional.toolface import toolface_frame
 from drillsim.interface import Measurements, RigState
 from drillsim.scenario import Scenario, Well, assemble
@@ -124,6 +124,7 @@ class DirectionalDriller:
         self._pi = PIAttitudeController(*PI_GAINS, self.tool_dls)
         self._areas = SteeringAreas()
         self._cmd = (0.0, 0.0)
+        self._last_station: tuple | None = None  # (survey, its last tangent's down component)
         self._tf_set = 0.0
         self._tf_trim = 0.0
         self._spp_off = None
@@ -176,6 +177,28 @@ class DirectionalDriller:
         ahead = max(m.hole_depth - sv.md[-1], 0.0)
         p_bit = np.array([sv.north[-1], sv.east[-1], sv.tvd[-1]]) + ahead * 0.5 * (t_last + t_bit)
         return p_bit, t_bit
+
+    def bit_tvd(self, m: Measurements) -> float:
+        """The bit's TVD [m] as :meth:`project_to_bit` projects it, on floats.
+
+        The turn over the sensor offset is the compiled
+        :func:`~drillsim.directional.response.turn_kernel`, the same as
+        :func:`~drillsim.directional.response.advance_direction` to round-off (tested): for
+        the formation by the prognosis, read every 0.2 m of hole, where the vector form's
+        arrays cost ten times as much.
+        """
+        sv = self._survey
+        inc = m.mwd_inc if math.isfinite(m.mwd_inc) else sv.inc[-1]
+        azi = m.mwd_azi if math.isfinite(m.mwd_azi) else sv.azi[-1]
+        offset = max(m.hole_depth - m.mwd_depth, 0.0)
+        tf, sr = self._cmd
+        tx, ty, tz = unit_tangent(inc, azi).tolist()
+        uz = turn_kernel(tx, ty, tz, offset, sr, self.tool_dls, tf, 0.0, 0.0)[2]
+        # the last station's tangent, once per survey
+        if self._last_station is None or self._last_station[0] is not sv:
+            self._last_station = (sv, float(unit_tangent(sv.inc[-1], sv.azi[-1])[2]))
+        ahead = max(m.hole_depth - sv.md[-1], 0.0)
+        return float(sv.tvd[-1]) + ahead * 0.5 * (self._last_station[1] + uz)
 
     def _replan(self, m: Measurements):
         """After a survey: report the bit against the plan, and re-plan to the next target."""

@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
-from drillsim.directional.toolface import toolface_frame
+from drillsim.directional.toolface import MAGNETIC_TOOLFACE_BELOW, toolface_frame
 
-__all__ = ["advance_direction", "tool_response_rates"]
+__all__ = ["advance_direction", "tool_response_rates", "turn_kernel"]
 
 
 def tool_response_rates(
@@ -124,3 +125,49 @@ def advance_direction(tangent, ds, steering_ratio, dls_max, toolface, walk=0.0, 
     )
     out = t + bend * ds
     return out / np.linalg.norm(out)
+
+
+_COS_MAGNETIC = math.cos(math.radians(MAGNETIC_TOOLFACE_BELOW))
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def turn_kernel(tx, ty, tz, length, steering_ratio, tool_dls, toolface, walk, drop):
+    """:func:`advance_direction` over plain floats, compiled: the unit tangent (north, east,
+    down) [-] after drilling ``length`` [m] from the unit tangent ``tx, ty, tz`` [-], at a
+    steering ratio [-], the tool's ``tool_dls`` [deg/30 m], a ``toolface`` [deg] and the
+    ``walk`` and ``drop`` [deg/30 m].
+
+    The same arithmetic as the vector functions (the toolface frame of
+    :func:`~drillsim.directional.toolface.toolface_frame`, the walk to the right and the drop
+    to the low side, both scaled by ``sin(Inc)``) in scalars; it agrees with them to round-off
+    (tested; the sums of squares are taken in order, where numpy's dot may fuse them). The
+    hole's step (:func:`drillsim.engine.hole.extend_kernel`) and the driller's projection to
+    the bit (:meth:`drillsim.automation.DirectionalDriller.bit_tvd`) turn with it.
+    """
+    # the toolface frame: high side, or north projected near vertical (magnetic toolface)
+    horiz = math.hypot(tx, ty)
+    if tz > _COS_MAGNETIC:
+        rx, ry, rz = 1.0 - tx * tx, -tx * ty, -tx * tz
+    else:
+        rx, ry, rz = tx * tz / horiz, ty * tz / horiz, -horiz
+    n = math.sqrt(rx * rx + ry * ry + rz * rz)
+    rx, ry, rz = rx / n, ry / n, rz / n
+    qx, qy, qz = ty * rz - tz * ry, tz * rx - tx * rz, tx * ry - ty * rx  # right of ref
+    # the high side and its right, for the walk and the drop
+    if horiz > 1e-9:
+        hx, hy, hz = tx * tz / horiz, ty * tz / horiz, -horiz
+        wx, wy, wz = ty * hz - tz * hy, tz * hx - tx * hz, tx * hy - ty * hx
+    else:
+        hx, hy, hz = rx, ry, rz
+        wx, wy, wz = qx, qy, qz
+    kappa = math.radians(steering_ratio * tool_dls / 30.0)
+    tf = math.radians(toolface)
+    c, s = math.cos(tf), math.sin(tf)
+    kw = math.radians(walk / 30.0) * horiz
+    kd = math.radians(drop / 30.0) * horiz
+    ox = tx + (kappa * (c * rx + s * qx) + kw * wx - kd * hx) * length
+    oy = ty + (kappa * (c * ry + s * qy) + kw * wy - kd * hy) * length
+    oz = tz + (kappa * (c * rz + s * qz) + kw * wz - kd * hz) * length
+    n = math.sqrt(ox * ox + oy * oy + oz * oz)
+    ux, uy, uz = ox / n, oy / n, oz / n
+    return ux, uy, uz

@@ -13,7 +13,7 @@ import math
 import numba
 import numpy as np
 
-from drillsim.directional.toolface import MAGNETIC_TOOLFACE_BELOW
+from drillsim.directional.response import turn_kernel
 from drillsim.trajectory import (
     Survey,
     direction_angles,
@@ -25,7 +25,6 @@ __all__ = ["STATION_SPACING", "Hole", "extend_kernel"]
 
 #: A station of the drilled path is kept every this much new hole [m].
 STATION_SPACING = 1.0
-_COS_MAGNETIC = math.cos(math.radians(MAGNETIC_TOOLFACE_BELOW))
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -39,7 +38,8 @@ def extend_kernel(tx, ty, tz, px, py, pz, length, steering_ratio, tool_dls, tool
 
         p_new = p + (L / 2) RF (t + t_new),    RF = tan(beta / 2) / (beta / 2)
 
-    with ``beta`` the angle between the tangents. The same arithmetic as those vector
+    with ``beta`` the angle between the tangents (the turn is
+    :func:`drillsim.directional.response.turn_kernel`'s). The same arithmetic as those vector
     functions in scalars, compiled, for the step's hot path; it agrees with them to round-off
     (tested; the sums of squares are taken in order, where numpy's dot may fuse them).
 
@@ -63,32 +63,7 @@ def extend_kernel(tx, ty, tz, px, py, pz, length, steering_ratio, tool_dls, tool
     tuple of float
         The new tangent (north, east, down) [-] and position (north, east, TVD) [m].
     """
-    # the toolface frame: high side, or north projected near vertical (magnetic toolface)
-    horiz = math.hypot(tx, ty)
-    if tz > _COS_MAGNETIC:
-        rx, ry, rz = 1.0 - tx * tx, -tx * ty, -tx * tz
-    else:
-        rx, ry, rz = tx * tz / horiz, ty * tz / horiz, -horiz
-    n = math.sqrt(rx * rx + ry * ry + rz * rz)
-    rx, ry, rz = rx / n, ry / n, rz / n
-    qx, qy, qz = ty * rz - tz * ry, tz * rx - tx * rz, tx * ry - ty * rx  # right of ref
-    # the high side and its right, for the walk and the drop
-    if horiz > 1e-9:
-        hx, hy, hz = tx * tz / horiz, ty * tz / horiz, -horiz
-        wx, wy, wz = ty * hz - tz * hy, tz * hx - tx * hz, tx * hy - ty * hx
-    else:
-        hx, hy, hz = rx, ry, rz
-        wx, wy, wz = qx, qy, qz
-    kappa = math.radians(steering_ratio * tool_dls / 30.0)
-    tf = math.radians(toolface)
-    c, s = math.cos(tf), math.sin(tf)
-    kw = math.radians(walk / 30.0) * horiz
-    kd = math.radians(drop / 30.0) * horiz
-    ox = tx + (kappa * (c * rx + s * qx) + kw * wx - kd * hx) * length
-    oy = ty + (kappa * (c * ry + s * qy) + kw * wy - kd * hy) * length
-    oz = tz + (kappa * (c * rz + s * qz) + kw * wz - kd * hz) * length
-    n = math.sqrt(ox * ox + oy * oy + oz * oz)
-    ux, uy, uz = ox / n, oy / n, oz / n
+    ux, uy, uz = turn_kernel(tx, ty, tz, length, steering_ratio, tool_dls, toolface, walk, drop)
     # minimum-curvature step for the course from the old to the new tangent
     dot = max(-1.0, min(1.0, tx * ux + ty * uy + tz * uz))
     beta = math.acos(dot)

@@ -87,3 +87,22 @@ def test_loop_margins_of_the_default_gains():
     assert slow["phase_margin"] == pytest.approx(fast["phase_margin"], rel=0.1)
     aggressive = loop_margins(4.0, 0.05, 30 / 3600, 20.0, 60.0, 12.0)
     assert aggressive["phase_margin"] < m["phase_margin"]
+
+
+@pytest.mark.parametrize("inc", [0.0, 3.0, 5.01, 45.0, 90.0, 135.0])
+@pytest.mark.parametrize(
+    ("tf", "sr", "walk", "drop"), [(30.0, 0.6, 0.0, 0.0), (250.0, 1.0, 0.4, 0.2)]
+)
+def test_the_compiled_turn_is_the_vector_response(inc, tf, sr, walk, drop):
+    from drillsim.directional.response import turn_kernel
+    from drillsim.trajectory import unit_tangent
+
+    t = unit_tangent(inc, 200.0)
+    want = advance_direction(t, 9.5, sr, 6.0, tf, walk=walk, drop=drop)
+    got = turn_kernel(*t.tolist(), 9.5, sr, 6.0, tf, walk, drop)
+    # the kernel sums squares in order where numpy's dot may fuse them: round-off, a few ulp
+    assert np.allclose(got, want, rtol=0.0, atol=1e-15)
+    assert turn_kernel.py_func(*t.tolist(), 9.5, sr, 6.0, tf, walk, drop) == pytest.approx(
+        got, rel=0.0, abs=1e-15
+    )
+    assert not np.allclose(got, t, atol=1e-4)  # 9.5 m of a 6 deg/30 m tool turns it
