@@ -40,7 +40,8 @@ ROP over the MSE relative to the episode's first reading, less ``sss_weight`` ti
 stick-slip severity of the interval (truth), less ``violation_weight`` per second over a hard
 limit, less ``plan_weight`` times the distance of the bit from the plan [per 10 m]. Each term is
 reported in ``info``. ``terminated`` at TD (or the hole or string end); ``truncated`` when the
-simulated time passes ``max_episode_time``.
+simulated time passes ``max_episode_time``, or when no hole is drilled for the scenario's
+``simulation.stall_time``.
 
 ``reset(seed=...)`` gives the same episode for the same seed, bit for bit: the seed is the
 simulation's random seed. Scenario randomisation through ``options`` (or ``randomize`` at make
@@ -292,8 +293,9 @@ class DrillingEnv(gymnasium.Env):
             "off_plan": -w_plan * off_plan / 10.0,
         }
         reward = float(sum(terms.values()))
-        terminated = bool(m.done and m.time < self.max_episode_time)
-        truncated = bool(not terminated and m.time >= self.max_episode_time)
+        # a stalled run (simulation.stall_time) ends for want of progress, not at a goal
+        terminated = bool(m.done and not sim.stalled and m.time < self.max_episode_time)
+        truncated = bool(not terminated and (m.time >= self.max_episode_time or sim.stalled))
         info = {
             "reward_terms": terms,
             "rop_m_per_s": rop,

@@ -83,3 +83,21 @@ def test_runs_in_an_async_vector_env():
         assert obs.shape == (2, len(OBSERVATION)) and np.all(np.isfinite(rewards))
     finally:
         envs.close()
+
+
+def test_a_stalled_rig_truncates_the_episode_rather_than_ending_it_at_a_goal():
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["rig"] = {"pumps": {"max_pressure": "0.2 MPa"}}  # no flow through the RSS: no hole
+    data["simulation"] = {"stall_time": "1 h"}
+    env = DrillingEnv(load_scenario(data), control_interval=600.0)
+    env.reset(seed=1)
+    for _ in range(20):
+        _, _, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
+        if terminated or truncated:
+            break
+    assert truncated and not terminated  # no hole for an hour: not TD
+    assert not info["td_reached"]

@@ -98,6 +98,9 @@ _TORSION_ELEMENTS = 12  # elements of the lumped torsional string
 DRILL_OFF_TIME = 20.0
 _MAX_FLOW_REQUEST = 0.2  # flow requests are capped here before the pumps' own limits [m^3/s]
 _PUMPS_ON = 0.01  # MWD pulses need at least this flow [m^3/s]
+#: New hole that counts as progress for ``simulation.stall_time`` [m]: more than the block
+#: and the string's stretch move the bit without drilling.
+STALL_PROGRESS = 0.5
 _MOTOR_NO_LOAD = 0.08  # a motor's no-load pressure drop, as a share of its rated dP at max flow
 _BLOCK_SHARE = 0.2  # the driller moves the block at this share of the drawworks' top speed
 _WOB_CAP = 1.0e6  # the buckling WOB search's upper bound [N]
@@ -183,6 +186,15 @@ class Simulator:
     well : Well, optional
         The scenario's well objects (:func:`drillsim.scenario.assemble`), when the caller has
         built them already (a run shares one with its controller).
+
+    Attributes
+    ----------
+    done : bool
+        The run is over: TD, ``simulation.max_time``, or no hole drilled for
+        ``simulation.stall_time`` (each with its event).
+    stalled : bool
+        It ended for the last reason: a ``"stalled"`` event says what the rig could not
+        deliver.
     """
 
     def __init__(self, scenario, well: Well | None = None):
@@ -221,6 +233,7 @@ class Simulator:
             for d in ("hoisting", "lowering", "static")
         }
         self.dt = sc.simulation.dt
+        self._stall_time = sc.simulation.stall_time
         # the stage methods, bound once: the step calls them in the order of STAGES
         self._stages = tuple(getattr(self, "_" + name) for name in STAGES)
         self.reset()
@@ -272,6 +285,9 @@ class Simulator:
         self._soft_key = None
         self._stick_slip_phase = 0.0
         self._underbalanced = False
+        # (hole depth [m], time [s]) when the hole last grew by STALL_PROGRESS
+        self._progress = (self.start_md, 0.0)
+        self.stalled = False
         self.done = False
         self._last_meas = None
         return self.step(Setpoints(on_bottom=False))
@@ -709,6 +725,7 @@ class Simulator:
         self.hole = Hole(path.interpolate(grid), self.total_depth)
         self.bit_depth = d
         self.crew = RigCrew(self.scenario, d, self.rng, self.events)
+        self._progress = (d, self.t)
         self._bucket = None
         self._refresh()
 
@@ -887,6 +904,28 @@ class Simulator:
             self.done = True
             meas.done = True
             self.events.append((self.t, "timeout", "simulation.max_time reached before TD"))
+        # a rig that cannot drill (pumps, top drive or a controller that never goes to bottom)
+        # would otherwise grind on to max_time: the run ends, and says what held it
+        depth = self.hole.depth
+        if depth >= self._progress[0] + STALL_PROGRESS:
+            self._progress = (depth, t)
+        elif self._stall_time is not None and t - self._progress[1] >= self._stall_time:
+            if not self.done:
+                self.done = True
+                self.stalled = True
+                meas.done = True
+                limits = ", ".join(st.clipped) or "none"
+                self.events.append(
+                    (
+                        t,
+                        "stalled",
+                        f"no hole drilled in {self._stall_time / 3600:g} h "
+                        f"(simulation.stall_time): hole at {depth:.1f} m MD, bit at "
+                        f"{self.bit_depth:.1f} m, WOB {self.wob / 1e3:.1f} kN, "
+                        f"{rpm:.0f} rev/min, flow {flow * 60e3:,.0f} L/min, ROP "
+                        f"{self.rop * 3600:.3g} m/h; the rig could not deliver: {limits}",
+                    )
+                )
         self._last_meas = meas
 
     # -- pieces of the stages -----------------------------------------------------------------

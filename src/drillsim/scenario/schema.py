@@ -24,7 +24,7 @@ from pydantic import (
 )
 
 from drillsim import units
-from drillsim.drillstring import Component
+from drillsim.drillstring import STEEL, Component
 from drillsim.hydraulics.circulation import MAX_NOZZLE_DIAMETER
 
 SCHEMA_VERSION = 1
@@ -201,13 +201,35 @@ class FormationSpec(_Model):
         return self
 
 
+#: The least pressure rating of pumps and motors [Pa]: 0.1 MPa (15 psi), under a lab rig's
+#: pumps; a bare number is pascals, and "5000" for 5,000 psi is refused.
+MIN_PUMP_PRESSURE = 0.1e6
+
 #: A component's weight in air per length over that of its steel section, tool joints
 #: included [-]: aluminium drill pipe on steel tool joints weighs about 0.4 of it, a bit sub
 #: 0.8, pipe and collars about 1, heavy-weight pipe and motors (a rotor inside the housing)
 #: 1.1-1.3; the bounds leave room either side for tools not listed. A misread unit is off
 #: by a factor of 9.8 (kg/m) or 14.6 (lbf/ft).
 LINEAR_WEIGHT_RATIO = (0.3, 4.0)
-_JOINT_LENGTH = Component.__dataclass_fields__["joint_length"].default
+
+
+def _steel_weight(c) -> float:
+    """Weight in air per length of a component spec's steel section, tool joints included
+    [N/m] (the assembled component's, without a linear weight)."""
+    return Component(
+        "bha",
+        c.od,
+        c.id,
+        c.length,
+        tool_joint_od=c.tool_joint_od,
+        tool_joint_id=c.tool_joint_id,
+        tool_joint_length=c.tool_joint_length,  # at most 5 m: shorter than a joint
+    ).weight_in_air
+
+
+def _weight_in_air(c) -> float:
+    """A component spec's weight in air per length [N/m]: its linear weight, else its steel's."""
+    return c.linear_weight if c.linear_weight is not None else _steel_weight(c)
 
 
 class ComponentSpec(_Model):
@@ -234,17 +256,9 @@ class ComponentSpec(_Model):
     def _weight_of_the_section(self):
         # a weight far from the steel section's is a unit misread: "91" for 91 lbf/ft is
         # 91 N/m, a fifteenth of the collar's steel
-        if self.linear_weight is None or self.tool_joint_length >= _JOINT_LENGTH:
-            return self  # (a tool joint longer than a joint is refused when assembled)
-        steel = Component(
-            "bha",
-            self.od,
-            self.id,
-            self.length,
-            tool_joint_od=self.tool_joint_od,
-            tool_joint_id=self.tool_joint_id,
-            tool_joint_length=self.tool_joint_length,
-        ).weight_in_air
+        if self.linear_weight is None:
+            return self
+        steel = _steel_weight(self)
         lo, hi = LINEAR_WEIGHT_RATIO
         ratio = self.linear_weight / steel
         if not lo <= ratio <= hi:
@@ -301,9 +315,9 @@ class MotorSpec(_Model):
     bend_to_stabilizer: Length = Field(5.5, gt=0.0)
     rev_per_volume: float = Field(0.16 / 3.785411784e-3, gt=0.0, description="[rev/m3]")
     max_flow: FlowRate = Field(0.04, gt=0.0)
-    max_dp: Pressure = Field(5.2e6, gt=0.0)
+    max_dp: Pressure = Field(5.2e6, ge=MIN_PUMP_PRESSURE)
     max_torque: Torque = Field(10.8e3, gt=0.0)
-    stall_dp: Pressure = Field(9.4e6, gt=0.0)
+    stall_dp: Pressure = Field(9.4e6, ge=MIN_PUMP_PRESSURE)
     wear_per_hour: float = Field(0.002, ge=0.0)
     toolface_lag: Time = Field(30.0, gt=0.0, le=600.0)
 
@@ -436,7 +450,7 @@ class TopDriveSpec(_Model):
 
 
 class PumpSpec(_Model):
-    max_pressure: Pressure = Field(34.5e6, gt=0.0)
+    max_pressure: Pressure = Field(34.5e6, ge=MIN_PUMP_PRESSURE)
     max_flow: FlowRate = Field(0.07, gt=0.0)
     max_power: Power = Field(2.2e6, gt=0.0)
 
@@ -587,6 +601,11 @@ class SimulationSpec(_Model):
     dt: Time = Field(1.0, gt=0.0, le=10.0, description="physics step [s]")
     seed: int = 1
     max_time: Time = Field(30 * 86400.0, gt=0.0)
+    stall_time: Time | None = Field(
+        86400.0,
+        ge=3600.0,
+        description="end a run that drills no hole for this long [s] (null: never)",
+    )
     connection_times: dict[str, float] = Field(
         default_factory=lambda: {
             "pick_up": 45.0,
@@ -655,6 +674,17 @@ class Scenario(_Model):
                     f"formations[{i + 1}] ({b.name}) has top_tvd {b.top_tvd:g} m, not below "
                     f"formations[{i}] ({a.name}) at {a.top_tvd:g} m"
                 )
+        # the drawworks holds the string hanging straight in the mud (its largest static load
+        # before any drag): a rating under that is a misread unit, not a rig
+        weight = sum(_weight_in_air(c) * c.length for c in self.drill_string.components)
+        hanging = weight * (1.0 - self.mud.density / STEEL.density)
+        if self.rig.drawworks.max_hookload < hanging:
+            raise ValueError(
+                f"rig.drawworks.max_hookload ({self.rig.drawworks.max_hookload / 1e3:,.1f} kN) "
+                f"cannot hold the string: it weighs {hanging / 1e3:,.0f} kN hanging in the "
+                f"{self.mud.density / 1000:.2f} sg mud -- a bare number is N: write the unit, "
+                f"e.g. '1000 klbf'"
+            )
         pumps = self.rig.pumps.max_flow
         for i, r in enumerate(self.roadmap):
             if r.flow_rate > pumps * (1.0 + 1e-9):

@@ -260,3 +260,54 @@ def test_tortuosity_of_a_hole_stopped_between_stations():
         pytest.fail("never stopped between a station and the bit past a course end")
     t = sim.tortuosity()
     assert math.isfinite(t) and t >= 0.0
+
+
+def _short(stall_time, pumps=None):
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    if pumps is not None:
+        data["rig"] = {"pumps": pumps}
+    data["simulation"] = {"stall_time": stall_time}
+    return load_scenario(data)
+
+
+# 0.2 MPa cannot push any flow through the RSS (its 1.4 MPa drop) and the nozzles
+WEAK_PUMPS = {"max_pressure": "0.2 MPa"}
+
+
+def test_a_rig_that_cannot_drill_ends_the_run_saying_what_held_it():
+    # the pumps deliver no flow, so the bit drills nothing (the founder point of zero
+    # hydraulic power): the run stops after stall_time, not at max_time a month on
+    sim = Simulator(_short("1 h", WEAK_PUMPS))
+    m = sim.reset()
+    sp = Setpoints(wob=100e3, rpm=120.0, flow_rate=0.036, on_bottom=True)
+    steps = 0
+    while not m.done and steps < 10_000:
+        m = sim.step(sp)
+        steps += 1
+    assert m.done and sim.stalled and m.time == pytest.approx(3600.0, abs=sim.dt)
+    t, kind, message = sim.events[-1]
+    assert kind == "stalled" and t == m.time
+    assert "no hole drilled in 1 h (simulation.stall_time)" in message
+    assert "flow 0 L/min" in message and "could not deliver: flow" in message
+    # without the limit the same rig grinds on
+    sim = Simulator(_short(None, WEAK_PUMPS))
+    m = sim.reset()
+    for _ in range(5000):
+        m = sim.step(sp)
+    assert not m.done and not sim.stalled
+
+
+def test_drilling_is_progress_and_a_whole_run_never_stalls():
+    # the short well drilled by its roadmap with the shortest stall time: its connections and
+    # surveys are minutes, and the hole keeps growing
+    sim = Simulator(_short("1 h"))
+    drv = RoadmapDriller(sim.scenario)
+    m = sim.reset()
+    while not m.done:
+        m = sim.step(drv.step(m))
+    assert not sim.stalled and sim.hole_depth >= sim.total_depth - 1e-6
+    assert sim.events[-1][1] == "td"

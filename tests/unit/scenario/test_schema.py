@@ -299,3 +299,20 @@ def test_an_optional_quantity_out_of_range_names_its_unit():
         ScenarioError, match=r"rop_max: Input should be less than or equal to 0\.5 m/s"
     ):
         load_scenario(data)
+
+
+def test_a_rig_that_cannot_hold_its_string_or_pumps_rated_in_pascals_are_refused():
+    data = yaml.safe_load(scenario_yaml("short"))
+    # a bare 500 is 500 N; the short well's 1,430 m of string weighs 469 kN in its 1.2 sg
+    # mud (553 kN in air: 1,350 m of drill pipe at 22.6 lbf/ft, 445 kN, and 79 m of BHA)
+    data["rig"] = {"drawworks": {"max_hookload": 500}}
+    with pytest.raises(
+        ScenarioError, match=r"max_hookload \(0\.5 kN\) cannot hold the string: it "
+    ):
+        load_scenario(data)
+    data["rig"] = {"drawworks": {"max_hookload": "110 klbf"}}  # 489 kN holds it
+    assert load_scenario(data).rig.drawworks.max_hookload == pytest.approx(489.3e3, rel=1e-3)
+    # a bare 5000 for 5,000 psi is 5,000 Pa: no pump, not even a lab rig's (0.1 MPa up)
+    data["rig"] = {"pumps": {"max_pressure": 5000}}
+    with pytest.raises(ScenarioError, match=r"max_pressure: Input should be greater than or "):
+        load_scenario(data)
