@@ -25,7 +25,7 @@ from pydantic import (
 
 from drillsim import units
 from drillsim.drillstring import STEEL, Component
-from drillsim.hydraulics.circulation import MAX_NOZZLE_DIAMETER
+from drillsim.hydraulics.circulation import MAX_FLOW_RATE, MAX_NOZZLE_DIAMETER
 
 SCHEMA_VERSION = 1
 
@@ -451,7 +451,9 @@ class TopDriveSpec(_Model):
 
 class PumpSpec(_Model):
     max_pressure: Pressure = Field(34.5e6, ge=MIN_PUMP_PRESSURE)
-    max_flow: FlowRate = Field(0.07, gt=0.0)
+    # up to the largest flow a circulating system is solved at (12,000 L/min): a bare 1200
+    # for 1,200 gpm is 1,200 m^3/s
+    max_flow: FlowRate = Field(0.07, gt=0.0, le=MAX_FLOW_RATE)
     max_power: Power = Field(2.2e6, gt=0.0)
 
 

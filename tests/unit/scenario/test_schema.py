@@ -316,3 +316,7 @@ def test_a_rig_that_cannot_hold_its_string_or_pumps_rated_in_pascals_are_refused
     data["rig"] = {"pumps": {"max_pressure": 5000}}
     with pytest.raises(ScenarioError, match=r"max_pressure: Input should be greater than or "):
         load_scenario(data)
+    # a bare 1200 for 1,200 gpm is 1,200 m^3/s, past the 12,000 L/min a circulation is solved at
+    data["rig"] = {"pumps": {"max_flow": 1200}}
+    with pytest.raises(ScenarioError, match=r"max_flow: Input should be less than or equal"):
+        load_scenario(data)
