@@ -1312,6 +1312,20 @@ def run(
     for tg in summ["targets"]:
         t.add_row(escape(f"miss distance {tg['name']} [m]"), f"{tg['miss_distance_m']:.2f}")
     _show(t)
+    if not summ["td_reached"]:
+        # why the run ended short of TD: the time limit, or a rig that drilled no more hole
+        from drillsim.store import RunStore
+
+        rs = RunStore(store, create=False)
+        try:
+            ends = [e for e in rs.events(result.run_id) if e[1] in ("stalled", "timeout")]
+        finally:
+            rs.close()
+        if ends:
+            t_end, kind, message = ends[-1]
+            console.print(
+                f"[yellow]TD not reached -- {kind} at {t_end / 3600:.1f} h: {escape(message)}"
+            )
     if exports:
         console.print(f"log, survey and report in {summ['outputs']}")
     if summary_json is not None:

@@ -131,6 +131,25 @@ def test_run_refuses_a_bad_driller_and_warm_start(tmp_path):
     assert r.exit_code != 0 and "no run 4" in r.output
 
 
+def test_a_run_that_ends_short_of_td_says_why(tmp_path):
+    # pumps rated under the RSS's pressure drop circulate nothing, the bit drills nothing, and
+    # the run stops after the scenario's stall time with the reason under the summary
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["rig"] = {"pumps": {"max_pressure": "0.2 MPa"}}
+    data["simulation"] = {"stall_time": "1 h"}
+    path = tmp_path / "weak-pumps.yaml"
+    path.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["run", str(path), "--store", str(tmp_path / "runs"), "--no-exports"])
+    assert r.exit_code == 0, r.output
+    text = " ".join(r.output.split())  # the console wraps long lines
+    assert "TD not reached -- stalled at 1.0 h: no hole drilled in 1 h" in text
+    assert "could not deliver: flow" in text
+
+
 def test_hydraulics_takes_the_trip_margin_in_any_unit():
     plain = runner.invoke(app, ["hydraulics"])
     wide = runner.invoke(app, ["hydraulics", "--margin", "0.3 ppg"])
