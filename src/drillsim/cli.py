@@ -194,14 +194,27 @@ def loads(
         raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
     if mode not in MODES:
         raise typer.BadParameter(f"{mode!r}; use {', '.join(MODES)}", param_hint="--mode")
-    try:
-        wob_n = units.parse_quantity(wob, "force")
-        tob_nm = units.parse_quantity(tob, "torque")
-        depth_m = units.parse_quantity(depth, "length") if depth else None
-    except units.UnitError as exc:
-        raise typer.BadParameter(str(exc)) from None
+    quantities = {}
+    for hint, text, kind in (
+        ("--wob", wob, "force"),
+        ("--tob", tob, "torque"),
+        ("--depth", depth, "length"),
+    ):
+        try:
+            quantities[hint] = units.parse_quantity(text, kind) if text else None
+        except units.UnitError as exc:
+            raise typer.BadParameter(str(exc), param_hint=hint) from None
+    wob_n, tob_nm, depth_m = quantities["--wob"], quantities["--tob"], quantities["--depth"]
     sc = _load_or_exit(scenario)
     w = _well_or_exit(sc)
+    td = w.plan.total_depth
+    if depth_m is not None and not 0.0 < depth_m <= td:
+        # named here, as the option the user gave, not as the library's bit_depth argument
+        raise typer.BadParameter(
+            f"{depth!r} is outside (0, {_fmt(td, 'length', unit_system)} "
+            f"{_u('length', unit_system)}], the bit's depths in the planned well",
+            param_hint="--depth",
+        )
     try:
         res = string_loads(sc, depth_m, mode, wob_n, tob_nm, design_factor, well=w)
     except ValueError as exc:

@@ -208,7 +208,12 @@ def test_string_loads_against_their_limits(tmp_path):
     own = runner.invoke(app, ["loads", "short", "--depth", "1300 m", "--units", "field"])
     assert own.exit_code == 0 and "klbf" in own.output
     bad = runner.invoke(app, ["loads", "--depth", "9000 m"])
-    assert bad.exit_code != 0 and "planned TD" in bad.output
+    # the option the user gave is named, not the library's argument behind it
+    said = _words(bad.output)
+    assert bad.exit_code == 2 and "--depth" in said and "planned well" in said
+    assert "bit_depth" not in said
+    typo = runner.invoke(app, ["loads", "--tob", "8 kN"])  # a force where a torque goes
+    assert typo.exit_code == 2 and "--tob" in _words(typo.output)
     # a WOB the string's weight cannot give at TD: the hookload comes out negative, and the
     # table says so rather than printing it as if it were a load (the default string's
     # buoyed weight at TD is about 810 kN, its rotating hookload)
