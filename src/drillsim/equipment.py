@@ -215,6 +215,7 @@ class MudPumps:
         pressure_at_flow: Callable[[float], float],
         near: float | None = None,
         search: Callable | None = None,
+        pressure: float | None = None,
     ):
         """Flow the pumps can give [m^3/s] and whether they clipped the request.
 
@@ -232,6 +233,9 @@ class MudPumps:
         max_evals, max_pressure, max_power) -> flow or None``, with the same result (a
         circulating system's compiled one, :meth:`~drillsim.hydraulics.CirculatingSystem.
         flow_search`).
+
+        ``pressure``, optional: ``pressure_at_flow(flow)`` [Pa] when the caller has it (the
+        simulator solved the request before it asked), not computed again.
         """
         q = min(max(flow, 0.0), self.max_flow)
         clipped = q != flow
@@ -245,7 +249,11 @@ class MudPumps:
             p = pressure_at_flow(x)
             return (p_max if x <= 0.0 else min(p_max, w_max / x)) - p
 
-        if q > 0 and not fits(q):
+        if pressure is not None and not clipped:
+            fits_q = pressure <= p_max and pressure * q <= w_max
+        else:
+            fits_q = q <= 0 or fits(q)
+        if q > 0 and not fits_q:
             found = None
             if near is not None and 0.0 < near < q:
                 tol = q * FLOW_RESOLUTION

@@ -118,6 +118,22 @@ def test_a_search_given_replaces_the_warm_search_and_falls_back_to_the_bisection
     assert PUMPS.limit_flow(0.05, smooth, search=search) == PUMPS.limit_flow(0.05, smooth)
     assert not asked
 
+    # the request's pressure, when the caller has it, is not asked again; a request over
+    # the pumps' flow is clipped first and its pressure asked at the clipped rate
+    calls = []
+
+    def counted(x):
+        calls.append(x)
+        return smooth(x)
+
+    at = smooth(0.05)
+    assert PUMPS.limit_flow(0.05, counted, near=0.03, search=search, pressure=at) == (0.0321, True)
+    assert calls == []
+    assert PUMPS.limit_flow(0.02, counted, pressure=smooth(0.02)) == (0.02, False) and not calls
+    PUMPS.limit_flow(0.09, counted, pressure=123.0)
+    assert calls[0] == PUMPS.max_flow
+    asked.clear()
+
     def gives_up(*args):
         return None
 

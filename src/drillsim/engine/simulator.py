@@ -118,7 +118,7 @@ class StepState:
     block_mode: bool = False  # a controller drives the block (block_speed given)
     wob_request: float = 0.0  # [N]
     flow: float = 0.0  # [m^3/s]
-    circulation: object = None  # the circulating system's solution at that flow
+    circulation: object = None  # the circulating pressures at that flow (CirculationTerms)
     on_bottom: bool = False
     sliding: bool = False
     bottomhole_pressure: float = 0.0  # [Pa]
@@ -496,7 +496,10 @@ class Simulator:
         """What the pumps deliver against the standpipe pressure the flow needs.
         In: setpoints. Out: ``flow``, ``circulation``."""
         req = min(max(st.setpoints.flow_rate, 0.0), _MAX_FLOW_REQUEST)
-        circ = self.circulation.solve(req, rop=self.rop, check=False)
+        system, rop = self.circulation, self.rop
+        # the pressures' terms alone: the step reads no section array, and a pump-limited
+        # flow is a new rate every step (its arrays were half the stage's time)
+        circ = system.terms(req, rop=rop)
         spp_req = circ.standpipe_pressure
         pumps = self.pumps
         if (
@@ -507,13 +510,14 @@ class Simulator:
             flow = req
         else:
             # searched from the last step's flow, which the limited flow stays close to
-            flow, _ = self.pumps.limit_flow(
+            flow, _ = pumps.limit_flow(
                 req,
-                lambda q: self.circulation.standpipe_pressure(q, rop=self.rop),
+                lambda q: system.standpipe_pressure(q, rop=rop),
                 near=self.flow,
-                search=self.circulation.flow_search(self.rop),
+                search=system.flow_search(rop),
+                pressure=spp_req,
             )
-            circ = self.circulation.solve(flow, rop=self.rop, check=False)
+            circ = system.terms(flow, rop=rop)
             st.clipped.append("flow")
         st.flow = flow
         st.circulation = circ

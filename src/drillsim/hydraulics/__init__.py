@@ -20,6 +20,7 @@ from drillsim.hydraulics.bit_hydraulics import (
 from drillsim.hydraulics.circulation import (
     CirculatingSystem,
     CirculationResult,
+    CirculationTerms,
     SurfaceEquipment,
     bit_nozzle_pressure_drop,
     cuttings_concentration,
@@ -50,6 +51,7 @@ __all__ = [
     "BinghamPlastic",
     "CirculatingSystem",
     "CirculationResult",
+    "CirculationTerms",
     "HerschelBulkley",
     "HoleCleaning",
     "NozzleChoice",

@@ -41,6 +41,7 @@ from drillsim.wellbore import Wellbore
 __all__ = [
     "CirculatingSystem",
     "CirculationResult",
+    "CirculationTerms",
     "SurfaceEquipment",
     "bit_nozzle_pressure_drop",
     "cuttings_concentration",
@@ -562,6 +563,64 @@ class CirculationResult:
         return self.annular_pressure(md) / (G * tvd)
 
 
+class CirculationTerms:
+    """The standpipe pressure's terms at one flow rate, without the per-section arrays:
+    what :meth:`CirculatingSystem.terms` gives a caller that needs the pressures alone.
+
+    Attributes, as :class:`CirculationResult`'s of the same names and to the last bit
+    (tested): ``flow_rate`` [m^3/s]; ``string``, ``tool_joints_in``, ``annulus``,
+    ``tool_joints_out``, ``surface``, ``drive``, ``bit``, ``cuttings`` [Pa];
+    ``cuttings_concentration`` [-]; ``standpipe_pressure`` [Pa], their sum in the same order.
+    """
+
+    __slots__ = (
+        "annulus",
+        "bit",
+        "cuttings",
+        "cuttings_concentration",
+        "drive",
+        "flow_rate",
+        "string",
+        "surface",
+        "tool_joints_in",
+        "tool_joints_out",
+    )
+
+    def __init__(self, flow_rate, friction, drive, cuttings, cuttings_concentration):
+        self.flow_rate = flow_rate
+        (
+            self.string,
+            self.tool_joints_in,
+            self.annulus,
+            self.tool_joints_out,
+            self.surface,
+            self.bit,
+        ) = friction
+        self.drive = drive
+        self.cuttings = cuttings
+        self.cuttings_concentration = cuttings_concentration
+
+    @property
+    def standpipe_pressure(self) -> float:
+        """[Pa]"""
+        return (
+            self.string
+            + self.tool_joints_in
+            + self.annulus
+            + self.tool_joints_out
+            + self.surface
+            + self.drive
+            + self.bit
+            + self.cuttings
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"CirculationTerms(flow_rate={self.flow_rate!r} m^3/s, "
+            f"standpipe_pressure={self.standpipe_pressure:.6g} Pa)"
+        )
+
+
 def _regime_names(code, velocity):
     names = np.array([LAMINAR, TURBULENT])
     return np.where(velocity > 0, names[code.astype(int)], STATIC)
@@ -754,6 +813,19 @@ class CirculatingSystem:
                 self._fields.clear()
             self._fields[q] = fields
         return fields
+
+    def terms(
+        self, flow_rate: float, *, rop: float = 0.0, cuttings_density: float = 2600.0
+    ) -> CirculationTerms:
+        """The standpipe pressure's terms at a flow rate [m^3/s] and ROP [m/s], unchecked.
+
+        ``solve(flow_rate, rop=rop, check=False)``'s scalars, the same numbers to the last
+        bit, without the sections' arrays and the 25-field result: the simulator's per-step
+        call, where a pump-limited flow is a new rate every step. The friction of a rate is
+        kept as :meth:`solve` keeps it.
+        """
+        drive, phi, cut = self._load_terms(flow_rate, rop, cuttings_density, 1.0, False)
+        return CirculationTerms(flow_rate, self._friction_at(flow_rate), drive, cut, phi)
 
     def standpipe_pressure(
         self, flow_rate: float, *, rop: float = 0.0, cuttings_density: float = 2600.0

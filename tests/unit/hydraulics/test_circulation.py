@@ -330,3 +330,29 @@ def _kernel_args(s, flow):
     rh = s.rheology
     return (flow, s.mud_density, rh.plastic_viscosity, rh.yield_point, s.length, s.pipe_id,
             s.pipe_od, s.hole, s.roughness, s.tj_od, s.tj_id, s.joint_length)  # fmt: skip
+
+
+@pytest.mark.parametrize("drive", ["constant", "callable"])
+def test_the_terms_are_the_solutions_scalars_to_the_last_bit(rng, drive):
+    # the simulator's per-step call: every scalar of solve() at the same rate and ROP, equal
+    # as floats (not close), at rates the system has solved before and at rates new to it
+    from drillsim.hydraulics import CirculationTerms
+
+    _, s = system()
+    s.drive_pressure_drop = (lambda q: 2.0e6 * (q / 0.04) ** 2) if drive == "callable" else 1.7e6
+    names = ("flow_rate", "string", "tool_joints_in", "annulus", "tool_joints_out", "surface")
+    names += ("drive", "bit", "cuttings", "cuttings_concentration", "standpipe_pressure")
+    flows = np.concatenate([[0.0, 1e-9, 0.2], rng.uniform(0.0, 0.08, 60)])
+    for i, flow in enumerate(flows):
+        for rop in (0.0, 0.01, 0.05):
+            q = float(flow)
+            if i % 2:  # the terms first, at a rate the system has not seen
+                terms = s.terms(q, rop=rop, cuttings_density=2500.0)
+                solved = s.solve(q, rop=rop, cuttings_density=2500.0, check=False)
+            else:
+                solved = s.solve(q, rop=rop, cuttings_density=2500.0, check=False)
+                terms = s.terms(q, rop=rop, cuttings_density=2500.0)
+            assert isinstance(terms, CirculationTerms)
+            for name in names:
+                assert getattr(terms, name) == getattr(solved, name), (name, q, rop)
+    assert "standpipe_pressure=" in repr(terms) and "Pa" in repr(terms)
