@@ -499,7 +499,7 @@ class Simulator:
         system, rop = self.circulation, self.rop
         # the pressures' terms alone: the step reads no section array, and a pump-limited
         # flow is a new rate every step (its arrays were half the stage's time)
-        circ = system.terms(req, rop=rop)
+        circ = system.terms(req, rop=rop, check=False)
         spp_req = circ.standpipe_pressure
         pumps = self.pumps
         if (
@@ -517,7 +517,7 @@ class Simulator:
                 search=system.flow_search(rop),
                 pressure=spp_req,
             )
-            circ = system.terms(flow, rop=rop)
+            circ = system.terms(flow, rop=rop, check=False)
             st.clipped.append("flow")
         st.flow = flow
         st.circulation = circ

@@ -815,17 +815,29 @@ class CirculatingSystem:
         return fields
 
     def terms(
-        self, flow_rate: float, *, rop: float = 0.0, cuttings_density: float = 2600.0
+        self,
+        flow_rate: float,
+        *,
+        rop: float = 0.0,
+        cuttings_density: float = 2600.0,
+        check: bool = True,
     ) -> CirculationTerms:
-        """The standpipe pressure's terms at a flow rate [m^3/s] and ROP [m/s], unchecked.
+        """The standpipe pressure's terms at a flow rate [m^3/s] and ROP [m/s].
 
-        ``solve(flow_rate, rop=rop, check=False)``'s scalars, the same numbers to the last
+        ``solve(flow_rate, rop=rop, check=check)``'s scalars, the same numbers to the last
         bit, without the sections' arrays and the 25-field result: the simulator's per-step
-        call, where a pump-limited flow is a new rate every step. The friction of a rate is
-        kept as :meth:`solve` keeps it.
+        call (``check=False``, its arguments already checked), where a pump-limited flow is
+        a new rate every step. The friction of a rate is kept as :meth:`solve` keeps it.
+        ``check`` refuses what :meth:`solve` refuses: a flow rate outside
+        ``[0, MAX_FLOW_RATE]`` and cuttings the flow cannot carry.
         """
-        drive, phi, cut = self._load_terms(flow_rate, rop, cuttings_density, 1.0, False)
-        return CirculationTerms(flow_rate, self._friction_at(flow_rate), drive, cut, phi)
+        q = (
+            as_scalar("flow_rate", flow_rate, lo=0.0, hi=MAX_FLOW_RATE, unit="m^3/s")
+            if check
+            else flow_rate
+        )
+        drive, phi, cut = self._load_terms(q, rop, cuttings_density, 1.0, check)
+        return CirculationTerms(q, self._friction_at(q), drive, cut, phi)
 
     def standpipe_pressure(
         self, flow_rate: float, *, rop: float = 0.0, cuttings_density: float = 2600.0

@@ -347,12 +347,21 @@ def test_the_terms_are_the_solutions_scalars_to_the_last_bit(rng, drive):
         for rop in (0.0, 0.01, 0.05):
             q = float(flow)
             if i % 2:  # the terms first, at a rate the system has not seen
-                terms = s.terms(q, rop=rop, cuttings_density=2500.0)
+                terms = s.terms(q, rop=rop, cuttings_density=2500.0, check=False)
                 solved = s.solve(q, rop=rop, cuttings_density=2500.0, check=False)
             else:
                 solved = s.solve(q, rop=rop, cuttings_density=2500.0, check=False)
-                terms = s.terms(q, rop=rop, cuttings_density=2500.0)
+                terms = s.terms(q, rop=rop, cuttings_density=2500.0, check=False)
             assert isinstance(terms, CirculationTerms)
             for name in names:
                 assert getattr(terms, name) == getattr(solved, name), (name, q, rop)
     assert "standpipe_pressure=" in repr(terms) and "Pa" in repr(terms)
+    # checked by default, as solve is: the same numbers where the arguments are good, and
+    # the argument and its range named where they are not
+    assert s.terms(0.03, rop=0.01).standpipe_pressure == s.solve(0.03, rop=0.01).standpipe_pressure
+    with pytest.raises(ValueError, match=r"flow_rate"):
+        s.terms(-0.01)
+    with pytest.raises(ValueError, match=r"flow_rate"):
+        s.terms(float("nan"))
+    with pytest.raises(ValueError, match="cannot carry the cuttings"):
+        s.terms(1e-6, rop=0.05)
