@@ -460,6 +460,23 @@ def flow_search_kernel(
     return lo
 
 
+def _standpipe_sum(r) -> float:
+    """The standpipe pressure [Pa] of a solution's terms, in flow order (the sum the standpipe
+    gauge reads: the string and annulus hydrostatic heads balance, except for the cuttings);
+    :class:`CirculationResult` and :class:`CirculationTerms` share it, so that their sums
+    agree to the last bit."""
+    return (
+        r.string
+        + r.tool_joints_in
+        + r.annulus
+        + r.tool_joints_out
+        + r.surface
+        + r.drive
+        + r.bit
+        + r.cuttings
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class CirculationResult:
     """The circulating pressures for one flow rate, term by term.
@@ -508,19 +525,7 @@ class CirculationResult:
         """``"laminar"``, ``"turbulent"`` or ``"static"`` per section, inside the string."""
         return _regime_names(self.pipe_regime_code, self.pipe_velocity)
 
-    @property
-    def standpipe_pressure(self) -> float:
-        """[Pa]"""
-        return (
-            self.string
-            + self.tool_joints_in
-            + self.annulus
-            + self.tool_joints_out
-            + self.surface
-            + self.drive
-            + self.bit
-            + self.cuttings
-        )
+    standpipe_pressure = property(_standpipe_sum, doc="[Pa]")
 
     def breakdown(self) -> dict[str, float]:
         """Every term of the standpipe pressure [Pa], in flow order."""
@@ -600,19 +605,7 @@ class CirculationTerms:
         self.cuttings = cuttings
         self.cuttings_concentration = cuttings_concentration
 
-    @property
-    def standpipe_pressure(self) -> float:
-        """[Pa]"""
-        return (
-            self.string
-            + self.tool_joints_in
-            + self.annulus
-            + self.tool_joints_out
-            + self.surface
-            + self.drive
-            + self.bit
-            + self.cuttings
-        )
+    standpipe_pressure = property(_standpipe_sum, doc="[Pa]")
 
     def __repr__(self) -> str:
         return (
