@@ -241,19 +241,17 @@ class MudPumps:
         clipped = q != flow
         p_max, w_max = self.max_pressure, self.max_power
 
-        def fits(x):
-            p = pressure_at_flow(x)
+        def fits(x, p=None):  # p: the standpipe pressure at x [Pa], asked for if not given
+            if p is None:
+                p = pressure_at_flow(x)
             return p <= p_max and p * x <= w_max
 
         def margin(x):  # >= 0 where the flow fits: the pressure left under the tighter limit
             p = pressure_at_flow(x)
             return (p_max if x <= 0.0 else min(p_max, w_max / x)) - p
 
-        if pressure is not None and not clipped:
-            fits_q = pressure <= p_max and pressure * q <= w_max
-        else:
-            fits_q = q <= 0 or fits(q)
-        if q > 0 and not fits_q:
+        # the caller's pressure is the request's, not a clipped rate's
+        if q > 0 and not fits(q, None if clipped else pressure):
             found = None
             if near is not None and 0.0 < near < q:
                 tol = q * FLOW_RESOLUTION

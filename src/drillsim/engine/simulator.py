@@ -53,6 +53,7 @@ from drillsim.engine.sensors import Sensor, SensorGroup, draw_noise
 from drillsim.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.formation import formation_at
 from drillsim.hydraulics import CirculatingSystem
+from drillsim.hydraulics.circulation import MAX_FLOW_RATE
 from drillsim.interface import RIG_STATES, Measurements, RigState, SetpointError, Setpoints
 from drillsim.mechanics.sheaves import deadline_reading, line_sums
 from drillsim.mechanics.string_loads import StringModel
@@ -96,7 +97,9 @@ _STRIBECK_RPM = 30.0  # the bit's Stribeck speed [rev/min] (docs/dynamics.md)
 _TORSION_ELEMENTS = 12  # elements of the lumped torsional string
 #: Time constant of the rig's own WOB control (the drill-off response) [s].
 DRILL_OFF_TIME = 20.0
-_MAX_FLOW_REQUEST = 0.2  # flow requests are capped here before the pumps' own limits [m^3/s]
+#: Flow requests are capped here, before the pumps' own limits [m^3/s]: the largest flow a
+#: circulating system is solved at.
+_MAX_FLOW_REQUEST = MAX_FLOW_RATE
 _PUMPS_ON = 0.01  # MWD pulses need at least this flow [m^3/s]
 #: New hole that counts as progress for ``simulation.stall_time`` [m]: more than the block
 #: and the string's stretch move the bit without drilling.
