@@ -449,11 +449,21 @@ class TopDriveSpec(_Model):
     inertia: Inertia = Field(150.0, gt=0.0)
 
 
+def _pump_flow(q: float) -> float:
+    # up to the largest flow a circulating system is solved at: a bare 1200 for 1,200 gpm is
+    # 1,200 m^3/s. That maximum written in L/min converts to a rounding over it (12,000 L/min
+    # is 0.2 m^3/s plus 2e-16 relative), taken as the maximum itself
+    if q > MAX_FLOW_RATE * (1.0 + 1e-12):
+        raise ValueError(
+            f"Input should be less than or equal to {MAX_FLOW_RATE:g} m^3/s (12,000 L/min); "
+            "write the unit, e.g. '1200 gpm'"
+        )
+    return min(q, MAX_FLOW_RATE)
+
+
 class PumpSpec(_Model):
     max_pressure: Pressure = Field(34.5e6, ge=MIN_PUMP_PRESSURE)
-    # up to the largest flow a circulating system is solved at (12,000 L/min): a bare 1200
-    # for 1,200 gpm is 1,200 m^3/s
-    max_flow: FlowRate = Field(0.07, gt=0.0, le=MAX_FLOW_RATE)
+    max_flow: Annotated[FlowRate, AfterValidator(_pump_flow)] = Field(0.07, gt=0.0)
     max_power: Power = Field(2.2e6, gt=0.0)
 
 

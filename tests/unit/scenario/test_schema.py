@@ -320,3 +320,6 @@ def test_a_rig_that_cannot_hold_its_string_or_pumps_rated_in_pascals_are_refused
     data["rig"] = {"pumps": {"max_flow": 1200}}
     with pytest.raises(ScenarioError, match=r"max_flow: Input should be less than or equal"):
         load_scenario(data)
+    # the maximum itself written in L/min (a rounding over 0.2 m^3/s once converted) is taken
+    data["rig"] = {"pumps": {"max_flow": "12000 L/min"}}
+    assert load_scenario(data).rig.pumps.max_flow == 0.2  # 12,000 L/min / 60,000 (L/min)/(m^3/s)
