@@ -108,6 +108,11 @@ _MOTOR_NO_LOAD = 0.08  # a motor's no-load pressure drop, as a share of its rate
 _BLOCK_SHARE = 0.2  # the driller moves the block at this share of the drawworks' top speed
 _WOB_CAP = 1.0e6  # the buckling WOB search's upper bound [N]
 _BLOCK_HEADROOM = 2.0  # block height above a stand's length when the stand starts [m]
+#: A string standing still needs this much more torque to start turning than to keep turning
+#: (static over kinetic friction of steel on casing and rock in mud, at the low end of the
+#: 1.1-1.5 reported): a stalled top drive turns again only when the torque it would need
+#: is that far under its limit -- not on and off every step at the limit.
+_BREAKAWAY = 1.1
 
 
 @dataclass
@@ -135,6 +140,9 @@ class StepState:
     surface_torque: float = 0.0  # true [N.m]
     rotating_weight: float = 0.0  # off-bottom rotating hookload [N]
     torque_limit: float = 0.0  # the top drive's at this speed [N.m]
+    rpm_request: float = 0.0  # the speed asked of the top drive, within its limits [rev/min]
+    stalled: bool = False  # the top drive stands at its torque limit, the string not turning
+    tob_turning: float = 0.0  # the TOB the bit would take turning at rpm_request [N.m]
     bit_depth_start: float = 0.0  # where the bit was when the step began [m]
 
 
@@ -198,6 +206,13 @@ class Simulator:
     stalled : bool
         It ended for the last reason: a ``"stalled"`` event says what the rig could not
         deliver.
+    top_drive_stalled : bool
+        The top drive stands at its torque limit: the string needed more torque than the
+        drive's envelope gives at the speed asked (:meth:`drillsim.equipment.TopDrive.
+        torque_limit`). The string does not turn and the bit does not cut (a motor still
+        turns it); the torque read is the limit. It turns again from the step after the
+        torque it would need is under the limit -- less WOB, off bottom, or a stopped rotary.
+        Entering is a severity-3 alarm, leaving a ``"top_drive"`` event.
     """
 
     def __init__(self, scenario, well: Well | None = None):
@@ -282,6 +297,8 @@ class Simulator:
         self.motor_dp = 0.0
         self.motor_rpm = 0.0
         self.sss = 0.0
+        self.top_drive_stalled = False
+        self._stall_start = 0.0
         self.truth: dict = {}
         self._bucket = None
         self._sss_cache: dict = {}
@@ -483,6 +500,15 @@ class Simulator:
             rpm, c = limits.rpm_max, True
         if c:
             st.clipped.append("rpm")
+        st.rpm_request = rpm
+        if self.top_drive_stalled:
+            if rpm > 0.0:
+                # the drive stands at its torque limit: the string does not turn this step
+                st.stalled = True
+                rpm = 0.0
+            else:
+                # asked to stop, the drive lets the wound-up string go
+                self._release_top_drive("rotary stopped")
         crew_free = not self.crew.busy
         st.block_mode = sp.block_speed is not None and crew_free and sp.on_bottom
         wob_cap = self.max_wob if limits.wob_max is None else min(self.max_wob, limits.wob_max)
@@ -586,6 +612,12 @@ class Simulator:
         rop, self.tob, st.whirl = self._bit_law(
             self.wob, bit_rpm_mean, ccs, flow, circ.bit, self.sss
         )
+        if st.stalled and self.wob > 0.0:
+            # what the bit would take if the string turned: whether the drive can turn it
+            # (picked up, the bit keeps its load until the WOB has drilled off)
+            st.tob_turning = self._bit_law(
+                self.wob, st.rpm_request + motor_rpm, ccs, flow, circ.bit, 0.0
+            )[1]
         if st.block_mode:
             # the bit drills what the rock gives at its WOB; the autodriller's ROP limiter
             # holds the average through the block, the rig does not clip the bit
@@ -744,19 +776,37 @@ class Simulator:
         mode = "sliding" if st.sliding else ("drilling" if st.on_bottom else "rotating")
         if rpm <= 0 and mode == "rotating":
             mode = "pickup" if self.crew.stage == "pick_up" else "slackoff"
-        hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
+        if st.stalled:
+            # the string stands: on bottom it is pushed down without turning (the axial
+            # friction of sliding), and the drive holds its torque limit at the speed asked
+            if st.on_bottom:
+                mode = "sliding"
+            hook_true, _ = self._loads(mode, self.wob, self.tob)
+            t_lim = self.top_drive.torque_limit(st.rpm_request)
+            surface_torque = t_lim
+            st.clipped.append("torque")
+            if _BREAKAWAY * self._turning_torque(st) <= t_lim:
+                self._release_top_drive("the string's torque is under the drive's limit")
+        else:
+            hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
+            # viscous drag of the mud on the rotating string (the torsional model's damping)
+            surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
+            if rpm <= 0:
+                surface_torque = 0.0
+            t_lim = self.top_drive.torque_limit(rpm)
+            if surface_torque > t_lim:
+                st.clipped.append("torque")
+                if rpm > 0:
+                    # the drive cannot give the torque the string needs: it stalls. This
+                    # step it turned at its limit; from the next one it stands (see
+                    # _equipment) until the torque the string needs is under the limit
+                    self._stall_top_drive(surface_torque, t_lim, rpm)
+                    surface_torque = t_lim
         st.rotating_weight = self.models.rotating_weight
         if self.crew.stage == "slips":
             # the string hangs in the slips, not on the hook: the hook carries only the
             # travelling equipment, which the deadline reading zeroes out
             hook_true = 0.0
-        # viscous drag of the mud on the rotating string (the torsional model's damping)
-        surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
-        if rpm <= 0:
-            surface_torque = 0.0
-        t_lim = self.top_drive.torque_limit(rpm)
-        if surface_torque > t_lim:
-            st.clipped.append("torque")
         st.hookload = hook_true
         st.surface_torque = surface_torque
         st.torque_limit = t_lim
@@ -808,7 +858,8 @@ class Simulator:
         pumps_on = flow > _PUMPS_ON
         # the noise of every channel read this step in one draw of the run's generator, taken
         # by the readings in the order they are read (the numbers a draw each would give)
-        key = (rpm > 0, flow > 0, pumps_on)
+        turning = rpm > 0 or st.stalled  # a stalled drive's torque and speed are read
+        key = (turning, flow > 0, pumps_on)
         n = self._noise_draws.get(key)
         if n is None:
             n = self._noise_draws[key] = sum(s[c].noisy for c in _channels_read(*key))
@@ -824,9 +875,9 @@ class Simulator:
             rig_state=self._state_code(on_bottom, st.sliding),
             hookload=hookload,
             surface_torque=(
-                max(s["torque"].read(t, surface_torque, draws), 0.0) if rpm > 0 else 0.0
+                max(s["torque"].read(t, surface_torque, draws), 0.0) if turning else 0.0
             ),
-            surface_rpm=max(s["rpm"].read(t, rpm, draws), 0.0) if rpm > 0 else 0.0,
+            surface_rpm=max(s["rpm"].read(t, rpm, draws), 0.0) if turning else 0.0,
             spp=s["spp"].read(t, spp_true, draws) if pumps_on else 0.0,
             flow_in=max(s["flow_in"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             flow_out=max(s["flow_out"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
@@ -936,6 +987,43 @@ class Simulator:
         self._last_meas = meas
 
     # -- pieces of the stages -----------------------------------------------------------------
+    def _turning_torque(self, st: StepState) -> float:
+        """The surface torque [N.m] the string would need to turn at the speed asked, with
+        the bit's load now (drilling while the bit carries weight, rotating off bottom, the
+        mud's drag)."""
+        if self.wob > 0.0:
+            torque = self._loads("drilling", self.wob, st.tob_turning)[1]
+        else:
+            torque = self._loads("rotating", 0.0, 0.0)[1]
+        return torque + MUD_DAMPING * self.bit_depth * st.rpm_request * 2.0 * math.pi / 60.0
+
+    def _stall_top_drive(self, needed: float, limit: float, rpm: float) -> None:
+        """The top drive stalls: an alarm with what the string needed and the drive had."""
+        self.top_drive_stalled = True
+        t_end = self.t + self.dt  # the event is the step's, stamped at its end as the others
+        self._stall_start = t_end
+        self.events.append(
+            (
+                t_end,
+                "alarm",
+                f"severity 3: top drive stalled -- the string needs {needed / 1e3:.2f} kN.m at "
+                f"{rpm:.0f} rev/min, over the drive's {limit / 1e3:.2f} kN.m; it stands "
+                f"until the torque comes under its limit (less WOB, or off bottom)",
+            )
+        )
+
+    def _release_top_drive(self, why: str) -> None:
+        """The stall is over: the drive turns the string again from the next step."""
+        self.top_drive_stalled = False
+        t_end = self.t + self.dt
+        self.events.append(
+            (
+                t_end,
+                "top_drive",
+                f"top drive turning again after {t_end - self._stall_start:.0f} s stalled: {why}",
+            )
+        )
+
     def _loads(self, mode, wob, tob):
         """Hookload [N] and surface torque [N.m] of the soft-string model in a mode."""
         return _loads(self.models.td_geometry, self.models.td_properties, mode, wob, tob)

@@ -311,3 +311,93 @@ def test_drilling_is_progress_and_a_whole_run_never_stalls():
         m = sim.step(drv.step(m))
     assert not sim.stalled and sim.hole_depth >= sim.total_depth - 1e-6
     assert sim.events[-1][1] == "td"
+
+
+def _weak_drive(max_torque="4 kN.m", stall_time=None):
+    """The short scenario with a top drive rated under what its string needs drilling."""
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["rig"] = {"top_drive": {"max_torque": max_torque}}
+    data["simulation"] = {"stall_time": stall_time}
+    return load_scenario(data)
+
+
+OFF = Setpoints(wob=0.0, rpm=150.0, flow_rate=0.0367, on_bottom=False)
+ON = Setpoints(wob=100e3, rpm=150.0, flow_rate=0.0367, on_bottom=True)
+
+
+def test_a_top_drive_stalls_at_its_rating_and_turns_again_picked_up():
+    # the same string drilling at 100 kN needs more torque than a 4 kN.m drive gives at 150
+    # rev/min (its constant-power envelope above the base speed): the rated rig drills, the
+    # weak one stalls -- it does not deliver torque it does not have
+    strong = Simulator("short")
+    strong.place(1300.0)
+    for _ in range(120):
+        m = strong.step(ON)
+    needed = strong.truth["surface_torque"]
+    assert m.rop > 0 and not strong.top_drive_stalled
+
+    sim = Simulator(_weak_drive())
+    limit = TopDrive(
+        sim.top_drive.max_rpm, 4000.0, sim.top_drive.base_rpm, sim.top_drive.inertia
+    ).torque_limit(150.0)
+    assert needed > limit  # the premise: drilling at 100 kN takes more than the rating
+    sim.place(1300.0)
+    for _ in range(60):
+        m = sim.step(OFF)
+    # off bottom the string turns within the rating
+    assert not sim.top_drive_stalled and sim.truth["surface_torque"] < limit
+    assert sim.truth["rpm"] == 150.0
+    depth = sim.hole_depth
+    stalled_steps = 0
+    for _ in range(120):
+        m = sim.step(ON)
+        assert sim.truth["surface_torque"] <= limit * (1 + 1e-12)  # never over the rating
+        if sim.top_drive_stalled and sim.truth["rpm"] == 0.0:
+            stalled_steps += 1
+            # standing: no speed, the drive at its limit, no hole, the limit said
+            assert sim.truth["surface_torque"] == pytest.approx(limit, rel=1e-12)
+            assert m.rop == 0.0 and "torque" in m.clipped
+            # the readings show it: the torque at the limit and the speed near zero (the
+            # sensors' noise: a few percent of the limit and about a rev/min)
+            assert m.surface_torque > 0.8 * limit and m.surface_rpm < 5.0
+    assert stalled_steps > 60
+    assert sim.hole_depth - depth < 0.5  # the few decimetres before the WOB built up
+    alarms = [e for e in sim.events if e[1] == "alarm" and "top drive stalled" in e[2]]
+    assert len(alarms) == 1 and "severity 3" in alarms[0][2]
+    # picked up, the bit lets go of its weight and the string turns free again
+    for _ in range(5):
+        m = sim.step(OFF)
+    assert not sim.top_drive_stalled and sim.truth["rpm"] == 150.0
+    assert sim.events[-1][1] == "top_drive" and "turning again" in sim.events[-1][2]
+
+
+def test_stopping_the_rotary_lets_a_stalled_string_go():
+    sim = Simulator(_weak_drive())
+    sim.place(1300.0)
+    for _ in range(80):
+        sim.step(ON)
+    assert sim.top_drive_stalled
+    sim.step(Setpoints(wob=100e3, rpm=0.0, flow_rate=0.0367, on_bottom=True))
+    assert not sim.top_drive_stalled
+    assert sim.events[-1][1] == "top_drive" and "rotary stopped" in sim.events[-1][2]
+
+
+def test_a_drive_too_weak_to_drill_ends_the_run_saying_torque():
+    # the roadmap's 10 t at 150 rev/min needs about twice the weak drive's torque: it stalls
+    # on bottom at once, and the run ends after stall_time naming what the rig lacked
+    sim = Simulator(_weak_drive(stall_time="1 h"))
+    drv = RoadmapDriller(sim.scenario)
+    m = sim.reset()
+    while not m.done:
+        m = sim.step(drv.step(m))
+    # no half metre of hole (the stall's measure of progress) was ever drilled: an hour on
+    assert sim.stalled and m.time == pytest.approx(3600.0, abs=sim.dt)
+    assert sim.hole_depth - sim.start_md < 0.5
+    first, last = sim.events[0], sim.events[-1]
+    assert first[1] == "alarm" and "top drive stalled" in first[2] and first[0] < 60.0
+    assert last[1] == "stalled" and "0 rev/min" in last[2]
+    assert "could not deliver: torque" in last[2]
