@@ -468,7 +468,8 @@ CHANNELS: tuple[Channel, ...] = (
         "mitigation",
         "-",
         "dimensionless",
-        "mitigation running: 0 none, 1 stick-slip, 2 buckling, 3 MSE, 4 motor stall",
+        "mitigation running: 0 none, 1 stick-slip, 2 buckling, 3 MSE, 4 motor stall, "
+        "5 top-drive stall",
         "controller",
     ),
     _C("soft_torque", "-", "dimensionless", "soft torque on (1) or off (0)", "controller"),

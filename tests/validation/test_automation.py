@@ -154,6 +154,61 @@ def test_motor_stall_detected_and_backed_off():
     assert stalled(log) < 0.25 * stalled(off)
 
 
+def weak_top_drive(d):
+    # a 4 kN.m top drive: 2.9 kN.m at the roadmap's 150 rev/min (constant power above its
+    # 110 rev/min base speed), where the short well's string takes 2.2 kN.m off bottom and
+    # about 3 at the WOB the driller starts with. Its torque limiter holds 95 % of the
+    # rating; a reading late and noisy lets the torque over it, and the drive stalls
+    d["rig"] = {"top_drive": {"max_torque": "4 kN.m"}}
+
+
+def drill_with_plant_events(sc, steps, **kw):
+    """The automated driller for ``steps`` seconds: the plant's and the driller's events in
+    time order, and (time, hole depth) of each step."""
+    sim = Simulator(sc)
+    ctl = AutoDriller(sc, **kw)
+    m = sim.reset()
+    events, depth = [], []
+    for _ in range(steps):
+        m = sim.step(ctl.step(m))
+        events.extend(ctl.events)
+        ctl.events.clear()
+        depth.append((m.time, m.hole_depth))
+        if m.done:
+            break
+    events = sorted(events + sim.events, key=lambda e: e[0])
+    return events, np.array(depth), sim
+
+
+def test_top_drive_stall_detected_and_drilled_through():
+    sc = short(weak_top_drive)
+    events, depth, sim = drill_with_plant_events(sc, 1500)
+    stall = first(events, "alarm", "top drive stalled")
+    start = first(events, "mitigation", "torque_stall")
+    ev = json.loads(start[2])
+    assert ev["severity"] == 3
+    # seen from the readings within seconds (three of them): the torque at the drive's
+    # rating, the string not turning (a few rev/min of the sensor's noise at most)
+    assert 0.0 <= start[0] - stall[0] <= 5.0
+    assert ev["evidence"]["surface_rpm"] < 5.0
+    rating = sim.top_drive.torque_limit(ev["rpm_setpoint"])  # at the speed asked
+    assert ev["evidence"]["surface_torque_Nm"] > 0.9 * rating
+    freed = first(events, "top_drive", "turning again")
+    assert start[0] < freed[0] < start[0] + 60.0  # picked up, the string turned free
+    done = first(events, "recovered", "torque_stall")
+    # drilling goes on after the recovery: more than a metre of new hole
+    at = depth[np.searchsorted(depth[:, 0], done[0]), 1]
+    assert depth[-1, 1] > at + 1.0
+    # without the protocols the driller keeps pushing on a string that cannot turn: the
+    # drive stands from its first stall to the end and not a decimetre is drilled after it
+    events_off, depth_off, sim_off = drill_with_plant_events(sc, 1500, mitigation=False)
+    stall_off = first(events_off, "alarm", "top drive stalled")
+    assert not any(e[1] == "top_drive" for e in events_off)
+    assert sim_off.top_drive_stalled
+    then = depth_off[np.searchsorted(depth_off[:, 0], stall_off[0]), 1]
+    assert depth_off[-1, 1] - then < 0.1
+
+
 def test_unexpected_formation_found_by_the_mse_classifier():
     sc = load_scenario("short")
     # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it

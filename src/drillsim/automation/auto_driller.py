@@ -753,10 +753,15 @@ class AutoDriller:
             wob_setpoint=wob_sp,
             protocol_running=mgr.active,
             fresh_formation=rock.entered is not None and t - rock.entered < 600.0,
+            rpm_setpoint=rpm_sp,
+            torque_limit=self._top_drive.torque_limit(rpm_sp),
         )
-        if mgr.active and f.stall and mgr.running.name != "motor_stall" and self.mitigation_on:
+        if mgr.active and self.mitigation_on:
             # a stall (severity 3) does not wait for a lesser protocol to finish
-            mgr.abandon(t, "a motor stall takes precedence")
+            if f.torque_stall and mgr.running.name != "torque_stall":
+                mgr.abandon(t, "a top-drive stall takes precedence")
+            elif f.stall and mgr.running.name not in ("motor_stall", "torque_stall"):
+                mgr.abandon(t, "a motor stall takes precedence")
         if not mgr.active:
             found = self.detector.candidate(f, m, r.dp, lim.max_wob)
             if found is not None:
@@ -805,7 +810,7 @@ class AutoDriller:
         if kind == "motor_stall":
             # the dP limiter was too high for this motor: 80 % of the dP that alarmed
             lim.dp_ceiling = min(lim.dp_ceiling, 0.8 * lim.dp_at_detection)
-        if kind in ("buckling", "motor_stall"):
+        if kind in ("buckling", "motor_stall", "torque_stall"):
             # the WOB the protocol settled on is the ceiling until the next formation,
             # and never more than 90 % of the WOB at which the dysfunction showed
             lim.wob_ceiling = min(

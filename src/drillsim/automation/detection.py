@@ -40,6 +40,15 @@ BUCKLING_READINGS = 5
 FRESH_FORMATION = 600.0
 #: How often the classifier is fed while drilling [s].
 CLASSIFY_EVERY = 10.0
+#: A top-drive stall: asked for more than this RPM [rev/min] ...
+TORQUE_STALL_RPM = 5.0
+#: ... the string reads under this share of it (a stalled drive reads zero and its noise) ...
+TORQUE_STALL_SPEED = 0.2
+#: ... with the torque read over this share of the drive's rating at that speed (the stalled
+#: drive holds its limit; the torque sensor's noise is a few per cent of it) ...
+TORQUE_STALL_SHARE = 0.9
+#: ... for this many readings running.
+TORQUE_STALL_READINGS = 3
 
 
 class StickSlipMonitor:
@@ -84,7 +93,8 @@ class StickSlipMonitor:
 class Findings:
     """What the indicators show at one reading.
 
-    ``sss`` [-]; ``stick_slip``, ``buckling``, ``stall``: over their thresholds; ``verdict``:
+    ``sss`` [-]; ``stick_slip``, ``buckling``, ``stall`` (the motor's), ``torque_stall`` (the
+    top drive's): over their thresholds; ``verdict``:
     the classifier's class (``"normal"`` while it cannot judge). Which dysfunction to
     mitigate first is :meth:`DysfunctionDetector.candidate`'s.
     """
@@ -93,6 +103,7 @@ class Findings:
     stick_slip: bool = False
     buckling: bool = False
     stall: bool = False
+    torque_stall: bool = False
     verdict: str = "normal"
 
 
@@ -123,6 +134,7 @@ class DysfunctionDetector:
         self._classified = -math.inf
         self._mse_hist: deque = deque(maxlen=2000)
         self._buckling_count = 0
+        self._torque_stall_count = 0
         self._last_verdict = "normal"
 
     def update(
@@ -137,6 +149,8 @@ class DysfunctionDetector:
         wob_setpoint: float,
         protocol_running: bool,
         fresh_formation: bool,
+        rpm_setpoint: float = 0.0,
+        torque_limit: float = math.inf,
     ) -> Findings:
         """Read the indicators.
 
@@ -159,6 +173,11 @@ class DysfunctionDetector:
             A protocol is running (the classifier is not fed meanwhile).
         fresh_formation : bool
             A prognosed formation top was crossed within the last 10 minutes.
+        rpm_setpoint : float
+            The RPM asked of the top drive [rev/min].
+        torque_limit : float
+            The top drive's continuous torque at that speed [N.m] (its torque-speed
+            envelope); a stall is the string standing with the torque read at 90 % of it.
         """
         c = self.config
         rotating = m.rig_state == RigState.ROTATING
@@ -172,6 +191,15 @@ class DysfunctionDetector:
         f.buckling = self._buckling_count >= BUCKLING_READINGS
         if self.stall_dp is not None and dp is not None:
             f.stall = dp > c.stall_margin * self.stall_dp
+        # the top drive stands at its rating: asked to turn, the string reads almost no speed
+        # and the torque read is at the drive's limit (three readings: not a noisy one)
+        standing = (
+            rpm_setpoint > TORQUE_STALL_RPM
+            and m.surface_rpm < TORQUE_STALL_SPEED * rpm_setpoint
+            and m.surface_torque > TORQUE_STALL_SHARE * torque_limit
+        )
+        self._torque_stall_count = self._torque_stall_count + 1 if standing else 0
+        f.torque_stall = self._torque_stall_count >= TORQUE_STALL_READINGS
         if (
             settled
             and rotating
@@ -206,7 +234,10 @@ class DysfunctionDetector:
         A formation change is named once, when the classifier leaves ``normal``.
         """
         name, evidence = None, {}
-        if f.stall:
+        if f.torque_stall:
+            name = "torque_stall"
+            evidence = {"surface_torque_Nm": m.surface_torque, "surface_rpm": m.surface_rpm}
+        elif f.stall:
             name, evidence = "motor_stall", {"motor_dp_Pa": dp}
         elif f.buckling:
             name, evidence = "buckling", {"wob_N": m.wob, "buckling_wob_N": max_wob}
@@ -238,6 +269,8 @@ class DysfunctionDetector:
             return m.wob < 0.85 * max_wob
         if kind == "motor_stall":
             return dp is None or dp < 0.7 * self.stall_dp
+        if kind == "torque_stall":
+            return self._torque_stall_count == 0
         return self.classifier.label not in ("wear_or_balling", "vibration")
 
     def _abrupt(self) -> bool:

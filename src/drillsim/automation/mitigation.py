@@ -28,6 +28,11 @@ motor stall   motor dP (SPP on bottom less off bottom) over   stop the block and
               ``margin`` x stall dP                           pick up off bottom; back to
                                                               drilling with the dP limit at
                                                               80 % of the dP that alarmed
+top-drive     surface RPM under 20 % of the setpoint with     stop the block and WOB -25 %;
+stall         the torque read at 90 % of the drive's          pick up off bottom (the string
+              rating at that speed, 3 readings running        turns free); back to drilling
+                                                              with the WOB under 90 % of the
+                                                              WOB that stalled it
 ============  ==============================================  =================================
 """
 
@@ -45,7 +50,7 @@ __all__ = [
 ]
 
 #: Codes of the ``mitigation`` channel.
-KINDS = {0: "none", 1: "stick_slip", 2: "buckling", 3: "mse", 4: "motor_stall"}
+KINDS = {0: "none", 1: "stick_slip", 2: "buckling", 3: "mse", 4: "motor_stall", 5: "torque_stall"}
 _CODE = {v: k for k, v in KINDS.items()}
 
 
@@ -124,6 +129,22 @@ def default_protocols() -> dict[str, Protocol]:
             (
                 Action("stop the block, WOB -25 %", 10.0, wob_factor=0.75, stop_block=True),
                 Action("pick up off bottom", 30.0, wob_factor=0.75, off_bottom=True),
+                Action("back to drilling at WOB -25 %", 60.0, wob_factor=0.75),
+            ),
+            severity=3,
+        ),
+        # the top drive stalled at its torque rating: the wound-up string is let go off
+        # bottom (the driller's practice: stop, pick up, let the torque out, go back lighter)
+        "torque_stall": Protocol(
+            "torque_stall",
+            (
+                Action("stop the block, WOB -25 %", 10.0, wob_factor=0.75, stop_block=True),
+                Action(
+                    "pick up off bottom, the string turns free",
+                    30.0,
+                    wob_factor=0.75,
+                    off_bottom=True,
+                ),
                 Action("back to drilling at WOB -25 %", 60.0, wob_factor=0.75),
             ),
             severity=3,

@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 
 from drillsim.automation import MitigationManager, OperatingWindow, predicted_rpm_floor
-from drillsim.automation.detection import StickSlipMonitor
+from drillsim.automation.detection import DysfunctionDetector, StickSlipMonitor
 from drillsim.automation.window import floor_kernel, project_kernel
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
+from drillsim.interface import Measurements, RigState
+from drillsim.scenario.schema import AutomationSpec
 from drillsim.wells.default import default_well
 
 
@@ -138,3 +140,50 @@ def test_stick_slip_monitor_reads_the_bit_speed_oscillation():
     # sampled at 1 Hz the peaks are caught to within sin(72 deg) = 0.95
     assert 0.7 < v <= 0.8
     assert mon.update(float("nan"), 100.0) == 0.0  # pumps off: no MWD reading
+
+
+def _reading(t, rpm, torque):
+    return Measurements(
+        time=t, rig_state=RigState.ROTATING, hookload=1e6, surface_torque=torque,
+        surface_rpm=rpm, spp=15e6, flow_in=0.035, flow_out=0.035, block_position=10.0,
+        bit_depth=1300.0, hole_depth=1300.0, rop=0.005, wob=80e3, mwd_depth=1288.0,
+        mwd_inc=10.0, mwd_azi=30.0, mwd_toolface=0.0, mwd_bit_rpm=rpm,
+    )  # fmt: skip
+
+
+def test_a_top_drive_stall_is_three_readings_standing_at_the_rating():
+    det = DysfunctionDetector(AutomationSpec(), 0.2159, None)
+
+    def read(t, rpm, torque, rpm_sp=150.0, limit=3000.0):
+        f = det.update(
+            _reading(t, rpm, torque), None, rpm, None, settled=False, max_wob=1e6,
+            wob_setpoint=80e3, protocol_running=False, fresh_formation=False,
+            rpm_setpoint=rpm_sp, torque_limit=limit,
+        )  # fmt: skip
+        return f.torque_stall, det.candidate(f, _reading(t, rpm, torque), None, 1e6)
+
+    # turning at the rating is drilling hard, not a stall; standing at the rating twice is
+    # not yet one (a noisy reading); the third is, and it comes first of the dysfunctions
+    assert not read(0.0, 148.0, 2990.0)[0]
+    assert not read(1.0, 0.4, 2950.0)[0] and not read(2.0, 0.0, 3010.0)[0]
+    stalled, found = read(3.0, 0.0, 2980.0)
+    assert stalled and found[0] == "torque_stall"
+    assert found[1] == {"surface_torque_Nm": 2980.0, "surface_rpm": 0.0}
+    assert not det.is_clear("torque_stall", _reading(3.0, 0.0, 2980.0), None, None, 1e6)
+    # the string turning again clears it at once
+    assert not read(4.0, 120.0, 2500.0)[0]
+    assert det.is_clear("torque_stall", _reading(4.0, 120.0, 2500.0), None, None, 1e6)
+    # standing with little torque (a rotary asked for, not yet turning) is not a stall
+    assert not any(read(5.0 + k, 0.0, 1000.0)[0] for k in range(5))
+    # nor is a rotary at rest
+    assert not any(read(10.0 + k, 0.0, 2990.0, rpm_sp=0.0)[0] for k in range(5))
+
+
+def test_the_top_drive_stall_protocol_is_the_drillers_practice():
+    mgr = MitigationManager()
+    mgr.start("torque_stall", 0.0, 80e3, 150.0, {"surface_torque_Nm": 2980.0})
+    assert mgr.code == 5 and mgr.alarm == 3  # critical: the string is wound up
+    acts = mgr.protocols["torque_stall"].actions
+    assert acts[0].stop_block and acts[0].wob_factor == 0.75
+    assert acts[1].off_bottom  # picked up, the string lets its torque go
+    assert not acts[2].off_bottom and acts[2].wob_factor == 0.75
