@@ -57,6 +57,10 @@ if kind == "long":
     data["well"]["hold_after"] = "3400 m"      # TD 3,324 m -> 6,664 m MD
     data["hole"][-1]["bottom"] = "7000 m"
     data["drill_string"]["components"][-1]["length"] = "6600 m"  # the pipe reaches the new TD
+    # a deeper well's top drive: below about 4,050 m the string takes more torque than the
+    # default rig's 60 kN.m drive gives at 160 rev/min (41 kN.m, constant power above 110),
+    # and 62 kN.m by 5,400 m; the drive would stall there (an earlier plant only flagged it)
+    data["rig"] = {"top_drive": {"max_torque": "120 kN.m"}}
 if kind == "step":
     from drillsim.engine import Simulator
     try:
@@ -85,8 +89,8 @@ else:
 CASES = (
     ("default", "auto"),
     ("default", "roadmap"),
-    # the roadmap driller: on the long well the string's torque reaches the default rig's
-    # 60 kN.m top drive, which the automated driller will not exceed
+    # the roadmap driller, as in the figures before (the long well's drive is a deeper
+    # well's, so that neither driller stalls it)
     ("long", "roadmap"),
     ("step", "roadmap"),
 )
@@ -200,6 +204,8 @@ def main():
                 f"    {name:14s} {driller:8s} {r['final_md_m']:8.1f} m MD  simulated "
                 f"{r['simulated_time_s'] / 3600:6.1f} h  wall {r['wall_time_s']:6.1f} s  "
                 f"{r['realtime_factor']:7.0f}x real time  peak RSS {r['peak_rss_mb']:6.1f} MB"
+                # a run that ended short of TD did not drill the same well: not comparable
+                + ("  TD NOT REACHED" if r.get("td_reached") is False else "")
             )
     auto, road, long_ = now["default-auto"], now["default-roadmap"], now["long-roadmap"]
     line = (
