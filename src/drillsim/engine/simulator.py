@@ -211,8 +211,9 @@ class Simulator:
         drive's envelope gives at the speed asked (:meth:`drillsim.equipment.TopDrive.
         torque_limit`). The string does not turn and the bit does not cut (a motor still
         turns it); the torque read is the limit. It turns again from the step after the
-        torque it would need is under the limit -- less WOB, off bottom, or a stopped rotary.
-        Entering is a severity-3 alarm, leaving a ``"top_drive"`` event.
+        torque it would need, 10 % more to break away from rest, is under the limit -- less
+        WOB, off bottom -- or at once when the rotary is stopped. Entering is a severity-3
+        alarm, leaving a ``"top_drive"`` event.
     """
 
     def __init__(self, scenario, well: Well | None = None):
