@@ -177,12 +177,12 @@ def drill_with_plant_events(sc, steps, **kw):
         if m.done:
             break
     events = sorted(events + sim.events, key=lambda e: e[0])
-    return events, np.array(depth), sim
+    return events, np.array(depth), sim, ctl
 
 
 def test_top_drive_stall_detected_and_drilled_through():
     sc = short(weak_top_drive)
-    events, depth, sim = drill_with_plant_events(sc, 1500)
+    events, depth, sim, _ = drill_with_plant_events(sc, 1500)
     stall = first(events, "alarm", "top drive stalled")
     start = first(events, "mitigation", "torque_stall")
     ev = json.loads(start[2])
@@ -201,12 +201,39 @@ def test_top_drive_stall_detected_and_drilled_through():
     assert depth[-1, 1] > at + 1.0
     # without the protocols the driller keeps pushing on a string that cannot turn: the
     # drive stands from its first stall to the end and not a decimetre is drilled after it
-    events_off, depth_off, sim_off = drill_with_plant_events(sc, 1500, mitigation=False)
+    events_off, depth_off, sim_off, _ = drill_with_plant_events(sc, 1500, mitigation=False)
     stall_off = first(events_off, "alarm", "top drive stalled")
     assert not any(e[1] == "top_drive" for e in events_off)
     assert sim_off.top_drive_stalled
     then = depth_off[np.searchsorted(depth_off[:, 0], stall_off[0]), 1]
     assert depth_off[-1, 1] - then < 0.1
+
+
+def test_a_late_torque_reading_stalls_the_drive_again_until_the_limiter_holds_lower():
+    def late_torque(d):
+        weak_top_drive(d)
+        # the torque read 15 s late: the limiter overshoots most as the bit comes back to
+        # bottom, and the drive stalls again while the protocol brings it back
+        d["sensors"] = {"torque": {"delay": "15 s"}}
+
+    sc = short(late_torque)
+    events, depth, sim, ctl = drill_with_plant_events(sc, 1500)
+    again = [e for e in events if e[1] == "mitigation_end" and "starts over" in e[2]]
+    assert again  # stalled going back to drilling: the protocol started over, not waited
+    starts = [e for e in events if e[1] == "mitigation" and "torque_stall" in e[2]]
+    assert len(starts) == len(again) + 1
+    done = first(events, "recovered", "torque_stall")
+    # each stall leaves the torque limiter further under the rating: after the last it
+    # holds the drive without stalling, and drills on
+    assert not any(
+        e[0] > done[0] and e[1] == "alarm" and "top drive stalled" in e[2] for e in events
+    )
+    at = depth[np.searchsorted(depth[:, 0], done[0]), 1]
+    assert depth[-1, 1] > at + 1.0
+    rating = sim.top_drive.torque_limit(ctl.status["rpm_setpoint"])
+    # the limiter's setpoint started at 95 % of the rating; it is now lower by a tenth for
+    # each stall (rounding: 1e-9 of the setpoint)
+    assert ctl.adr_setpoints["torque"] <= 0.95 * 0.9 ** len(starts) * rating * (1 + 1e-9)
 
 
 def test_unexpected_formation_found_by_the_mse_classifier():

@@ -48,6 +48,7 @@ _GRID_RPM = 8  # ... and in RPM
 _HARD_WOB = 0.95  # the WOB command never exceeds this share of the helical-buckling WOB
 _MU_LOW = 0.5  # the least bit-rock friction assumed when WOB is inferred from motor dP [-]
 _TORQUE_SHARE = 0.95  # the torque limiter's setpoint: this share of the drive's envelope
+_STALL_TORQUE_BACKOFF = 0.9  # a top-drive stall lowers that share by this factor
 _SLIDE_DP_SHARE = 0.8  # sliding, the dP limiter drills at this share of the dP limit
 _TORQUE_MARGIN = 0.85  # the RPM cap leaves this share of the drive's torque for drilling
 
@@ -71,6 +72,9 @@ class _Limits:
     starve_cap: float = math.inf  # RPM where the torque limiter starved the WOB [rev/min]
     wob_ceiling: float = math.inf  # left by a buckling or stall protocol [N]
     dp_ceiling: float = math.inf  # left by a stall protocol [Pa]
+    # the torque limiter's setpoint as a share of the drive's envelope, lowered by each
+    # top-drive stall (a rig's: kept from formation to formation)
+    torque_share: float = _TORQUE_SHARE
     fixed: tuple | None = None  # the pair that cleared stick-slip without the optimiser
     wob_at_detection: float = math.inf  # [N]
     dp_at_detection: float = math.inf  # [Pa]
@@ -675,7 +679,7 @@ class AutoDriller:
     def _torque_setpoint(self, rpm: float, road) -> float:
         """The torque limiter's setpoint at a speed [N.m]: 95 % of the drive's continuous
         torque there (its torque-speed envelope), under the roadmap's ``torque_max``."""
-        torque = _TORQUE_SHARE * self._top_drive.torque_limit(rpm)
+        torque = self._limits.torque_share * self._top_drive.torque_limit(rpm)
         return torque if road.torque_max is None else min(torque, road.torque_max)
 
     def _torque_envelope(self, m: Measurements) -> None:
@@ -760,6 +764,10 @@ class AutoDriller:
             # a stall (severity 3) does not wait for a lesser protocol to finish
             if f.torque_stall and mgr.running.name != "torque_stall":
                 mgr.abandon(t, "a top-drive stall takes precedence")
+            elif f.torque_stall and not (mgr.action.stop_block or mgr.action.off_bottom):
+                # stalled again going back to drilling: -25 % was not enough; the protocol
+                # starts over from the WOB of now (another 25 % off, picked up first)
+                mgr.abandon(t, "the top drive stalled again: the protocol starts over")
             elif f.stall and mgr.running.name not in ("motor_stall", "torque_stall"):
                 mgr.abandon(t, "a motor stall takes precedence")
         if not mgr.active:
@@ -790,6 +798,11 @@ class AutoDriller:
             if name == "stick_slip":
                 # the window learns: no more WOB and no less RPM than here
                 self.window.learn(wob_sp, rpm_sp)
+            if name == "torque_stall":
+                # the limiter's overshoot reached the rating: it holds 10 % further under
+                # it from now on (never under half: a stall there is not the overshoot)
+                lim = self._limits
+                lim.torque_share = max(_STALL_TORQUE_BACKOFF * lim.torque_share, 0.5)
             if name == "formation_change":
                 self._restart_esc(m, keep=True)
                 self.classifier.reset()  # the new rock is the new baseline

@@ -28,11 +28,13 @@ motor stall   motor dP (SPP on bottom less off bottom) over   stop the block and
               ``margin`` x stall dP                           pick up off bottom; back to
                                                               drilling with the dP limit at
                                                               80 % of the dP that alarmed
-top-drive     surface RPM under 20 % of the setpoint with     stop the block and WOB -25 %;
-stall         the torque read at 90 % of the drive's          pick up off bottom (the string
-              rating at that speed, 3 readings running        turns free); back to drilling
-                                                              with the WOB under 90 % of the
-                                                              WOB that stalled it
+top-drive     surface RPM under 20 % of the setpoint with     the torque limiter a tenth
+stall         the torque read at 90 % of the drive's          lower (the driller's); stop the
+              rating at that speed, 3 readings running        block and WOB -25 %; pick up off
+                                                              bottom (the string turns free);
+                                                              back to drilling with the WOB
+                                                              under 90 % of the WOB that
+                                                              stalled it
 ============  ==============================================  =================================
 """
 
