@@ -179,6 +179,12 @@ def _channels_read(rotating: bool, flowing: bool, pumps_on: bool) -> tuple[str, 
     )
 
 
+def _mud_drag(bit_depth, rpm):
+    """Viscous drag of the mud on the rotating string [N.m] at a depth [m] and speed
+    [rev/min]: the torsional model's damping per length (MUD_DAMPING) times the length."""
+    return MUD_DAMPING * bit_depth * rpm * 2.0 * math.pi / 60.0
+
+
 def _loads(td_geometry, td_properties, mode, wob, tob):
     """Hookload [N] and surface torque [N.m] of the soft-string kernel in a mode."""
     md, aa, ag, gg, cz = td_geometry
@@ -790,19 +796,17 @@ class Simulator:
                 self._release_top_drive("the string's torque is under the drive's limit")
         else:
             hook_true, surface_torque = self._loads(mode, self.wob, self.tob)
-            # viscous drag of the mud on the rotating string (the torsional model's damping)
-            surface_torque += MUD_DAMPING * self.bit_depth * rpm * 2.0 * math.pi / 60.0
+            surface_torque += _mud_drag(self.bit_depth, rpm)
             if rpm <= 0:
                 surface_torque = 0.0
             t_lim = self.top_drive.torque_limit(rpm)
-            if surface_torque > t_lim:
+            if surface_torque > t_lim:  # only turning: the limit is positive
                 st.clipped.append("torque")
-                if rpm > 0:
-                    # the drive cannot give the torque the string needs: it stalls. This
-                    # step it turned at its limit; from the next one it stands (see
-                    # _equipment) until the torque the string needs is under the limit
-                    self._stall_top_drive(surface_torque, t_lim, rpm)
-                    surface_torque = t_lim
+                # the drive cannot give the torque the string needs: it stalls. This step
+                # it turned at its limit; from the next one it stands (see _equipment) until
+                # the torque the string needs is under the limit
+                self._stall_top_drive(surface_torque, t_lim, rpm)
+                surface_torque = t_lim
         st.rotating_weight = self.models.rotating_weight
         if self.crew.stage == "slips":
             # the string hangs in the slips, not on the hook: the hook carries only the
@@ -996,7 +1000,7 @@ class Simulator:
             torque = self._loads("drilling", self.wob, st.tob_turning)[1]
         else:
             torque = self._loads("rotating", 0.0, 0.0)[1]
-        return torque + MUD_DAMPING * self.bit_depth * st.rpm_request * 2.0 * math.pi / 60.0
+        return torque + _mud_drag(self.bit_depth, st.rpm_request)
 
     def _stall_top_drive(self, needed: float, limit: float, rpm: float) -> None:
         """The top drive stalls: an alarm with what the string needed and the drive had."""
