@@ -455,7 +455,8 @@ def _pump_flow(q: float) -> float:
     # is 0.2 m^3/s plus 2e-16 relative), taken as the maximum itself
     if q > MAX_FLOW_RATE * (1.0 + 1e-12):
         raise ValueError(
-            f"Input should be less than or equal to {MAX_FLOW_RATE:g} m^3/s (12,000 L/min); "
+            f"Input should be less than or equal to {MAX_FLOW_RATE:g} m^3/s "
+            f"({MAX_FLOW_RATE * 60e3:,.0f} L/min); "
             "write the unit, e.g. '1200 gpm'"
         )
     return min(q, MAX_FLOW_RATE)
