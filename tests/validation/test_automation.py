@@ -182,7 +182,7 @@ def drill_with_plant_events(sc, steps, **kw):
 
 def test_top_drive_stall_detected_and_drilled_through():
     sc = short(weak_top_drive)
-    events, depth, sim, _ = drill_with_plant_events(sc, 1500)
+    events, depth, _, _ = drill_with_plant_events(sc, 1500)
     stall = first(events, "alarm", "top drive stalled")
     start = first(events, "mitigation", "torque_stall")
     ev = json.loads(start[2])
@@ -191,7 +191,8 @@ def test_top_drive_stall_detected_and_drilled_through():
     # rating, the string not turning (a few rev/min of the sensor's noise at most)
     assert 0.0 <= start[0] - stall[0] <= 5.0
     assert ev["evidence"]["surface_rpm"] < 5.0
-    rating = sim.top_drive.torque_limit(ev["rpm_setpoint"])  # at the speed asked
+    # the 4 kN.m drive's rating at the speed asked, by hand: constant power above 110 rev/min
+    rating = 4000.0 * min(1.0, 110.0 / ev["rpm_setpoint"])
     assert ev["evidence"]["surface_torque_Nm"] > 0.9 * rating
     freed = first(events, "top_drive", "turning again")
     assert start[0] < freed[0] < start[0] + 60.0  # picked up, the string turned free
@@ -217,7 +218,7 @@ def test_a_late_torque_reading_stalls_the_drive_again_until_the_limiter_holds_lo
         d["sensors"] = {"torque": {"delay": "15 s"}}
 
     sc = short(late_torque)
-    events, depth, sim, ctl = drill_with_plant_events(sc, 1500)
+    events, depth, _, ctl = drill_with_plant_events(sc, 1500)
     again = [e for e in events if e[1] == "mitigation_end" and "starts over" in e[2]]
     assert again  # stalled going back to drilling: the protocol started over, not waited
     starts = [e for e in events if e[1] == "mitigation" and "torque_stall" in e[2]]
@@ -230,7 +231,7 @@ def test_a_late_torque_reading_stalls_the_drive_again_until_the_limiter_holds_lo
     )
     at = depth[np.searchsorted(depth[:, 0], done[0]), 1]
     assert depth[-1, 1] > at + 1.0
-    rating = sim.top_drive.torque_limit(ctl.status["rpm_setpoint"])
+    rating = 4000.0 * min(1.0, 110.0 / ctl.status["rpm_setpoint"])  # by hand, as above
     # the limiter's setpoint started at 95 % of the rating; it is now lower by a tenth for
     # each stall (rounding: 1e-9 of the setpoint)
     assert ctl.adr_setpoints["torque"] <= 0.95 * 0.9 ** len(starts) * rating * (1 + 1e-9)

@@ -341,9 +341,8 @@ def test_a_top_drive_stalls_at_its_rating_and_turns_again_picked_up():
     assert m.rop > 0 and not strong.top_drive_stalled
 
     sim = Simulator(_weak_drive())
-    limit = TopDrive(
-        sim.top_drive.max_rpm, 4000.0, sim.top_drive.base_rpm, sim.top_drive.inertia
-    ).torque_limit(150.0)
+    # by hand: constant power above the schema's 110 rev/min base speed, 4 kN.m x 110 / 150
+    limit = 4000.0 * 110.0 / 150.0
     assert needed > limit  # the premise: drilling at 100 kN takes more than the rating
     sim.place(1300.0)
     for _ in range(60):
@@ -355,15 +354,18 @@ def test_a_top_drive_stalls_at_its_rating_and_turns_again_picked_up():
     stalled_steps = 0
     for _ in range(120):
         m = sim.step(ON)
-        assert sim.truth["surface_torque"] <= limit * (1 + 1e-12)  # never over the rating
+        # never over the rating (1e-12: the envelope's division against the hand's)
+        assert sim.truth["surface_torque"] <= limit * (1 + 1e-12)
         if sim.top_drive_stalled and sim.truth["rpm"] == 0.0:
             stalled_steps += 1
             # standing: no speed, the drive at its limit, no hole, the limit said
-            assert sim.truth["surface_torque"] == pytest.approx(limit, rel=1e-12)
+            assert sim.truth["surface_torque"] == pytest.approx(limit, rel=1e-12)  # as above
             assert m.rop == 0.0 and "torque" in m.clipped
             # the readings show it: the torque at the limit and the speed near zero (the
             # sensors' noise: a few percent of the limit and about a rev/min)
             assert m.surface_torque > 0.8 * limit and m.surface_rpm < 5.0
+    # the stall comes once the rig's WOB control has built the WOB up (its 20 s drill-off
+    # time constant), within the first of the two minutes on bottom
     assert stalled_steps > 60
     assert sim.hole_depth - depth < 0.5  # the few decimetres before the WOB built up
     alarms = [e for e in sim.events if e[1] == "alarm" and "top drive stalled" in e[2]]
