@@ -215,11 +215,13 @@ class Simulator:
     top_drive_stalled : bool
         The top drive stands at its torque limit: the string needed more torque than the
         drive's envelope gives at the speed asked (:meth:`drillsim.equipment.TopDrive.
-        torque_limit`). The string does not turn and the bit does not cut (a motor still
-        turns it); the torque read is the limit. It turns again from the step after the
-        torque it would need, 10 % more to break away from rest, is under the limit -- less
-        WOB, off bottom -- or at once when the rotary is stopped. Entering is a severity-3
-        alarm, leaving a ``"top_drive"`` event.
+        torque_limit`). The string does not turn and the bit does not cut; a motor still
+        turns it, and a bent motor's bend, standing still, then builds the hole at its
+        dogleg capacity towards the toolface where the string stopped (drawn from the run's
+        generator when it stalls), as when sliding. The torque read is the limit. It turns
+        again from the step after the torque it would need, 10 % more to break away from
+        rest, is under the limit -- less WOB, off bottom -- or at once when the rotary is
+        stopped. Entering is a severity-3 alarm, leaving a ``"top_drive"`` event.
     """
 
     def __init__(self, scenario, well: Well | None = None):
@@ -823,7 +825,7 @@ class Simulator:
         dt = self.dt
         if st.on_bottom:
             ds = st.rop * dt
-            self._extend(ds, st.setpoints, st.sliding)
+            self._extend(ds, st.setpoints, st.sliding, st.stalled)
             self.bit_depth = self.hole.depth
             f = self.formation
             bit = self.scenario.bit
@@ -1005,6 +1007,9 @@ class Simulator:
     def _stall_top_drive(self, needed: float, limit: float, rpm: float) -> None:
         """The top drive stalls: an alarm with what the string needed and the drive had."""
         self.top_drive_stalled = True
+        if self.is_motor:
+            # a rotating string stops where the torque left it: at a toolface no one chose
+            self.toolface = float(self.rng.uniform(0.0, 360.0))
         t_end = self.t + self.dt  # the event is the step's, stamped at its end as the others
         self._stall_start = t_end
         self.events.append(
@@ -1066,9 +1071,16 @@ class Simulator:
         length = max(self.hole.depth - self.string.bha_length, 0.0)
         return torsional_windup(self.tob, length, pipe.material.shear_modulus, pipe.polar_moment)
 
-    def _extend(self, ds, sp, sliding):
+    def _extend(self, ds, sp, sliding, stalled=False):
         """Grow the hole by ``ds`` [m] from the bit, bending as the BHA, bit and rock make it."""
         if ds <= 0:
+            return
+        if stalled and self.is_motor:
+            # the top drive stands and the motor still turns the bit: the bent housing no
+            # longer turns with the string, so the hole builds at the motor's dogleg capacity
+            # towards the toolface where the string stopped (drawn when it stalled), as when
+            # sliding -- but nobody orients it: it holds until the string turns again
+            self.hole.extend(ds, 1.0, self.dls_max, self.toolface, self.formation.walk_rate, _DROP)
             return
         lag = self.toolface_lag
         demand = sp.toolface

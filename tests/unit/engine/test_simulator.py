@@ -388,6 +388,54 @@ def test_stopping_the_rotary_lets_a_stalled_string_go():
     assert sim.events[-1][1] == "top_drive" and "rotary stopped" in sim.events[-1][2]
 
 
+def _bent_motor(max_torque=None):
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("bent-motor"))
+    if max_torque is not None:
+        data["rig"] = {"top_drive": {"max_torque": max_torque}}
+    return load_scenario(data)
+
+
+def _rotate_on_bottom(sim, steps):
+    """Drill rotating (no slide) at 120 kN and 60 rev/min; the dogleg [deg] and length [m]."""
+    from drillsim.trajectory import dogleg
+
+    rotate = dict(rpm=60.0, flow_rate=0.038, steering_ratio=0.0, toolface=0.0)
+    sim.place(1500.0)
+    for _ in range(60):
+        sim.step(Setpoints(wob=0.0, on_bottom=False, **rotate))
+    (inc0, azi0), depth = sim.hole.inc_azi, sim.hole_depth
+    stalled = 0
+    for _ in range(steps):
+        sim.step(Setpoints(wob=120e3, on_bottom=True, **rotate))
+        stalled += sim.top_drive_stalled
+    inc1, azi1 = sim.hole.inc_azi
+    return float(dogleg(inc0, azi0, inc1, azi1)), sim.hole_depth - depth, stalled
+
+
+def test_a_bent_motor_under_a_stalled_top_drive_builds_like_sliding():
+    # a bent motor's string rotated holds the hole straight (the bend turns with it); when
+    # the top drive stalls the motor still turns the bit but the bend stands still: the bit
+    # drills a curve at the motor's build rate, as when sliding, in whatever direction the
+    # string stopped. Three-point build rate by hand (seed 4.1): 2 x 1.5 deg / (1.8 m +
+    # 5.5 m) = 12.33 deg/30 m for the scenario's motor
+    build = 2 * 1.5 / (1.8 + 5.5) * 30.0
+    # the formation's walk (0.2 deg/30 m, Hordaland at 1500 m MD) and the BHA's 0.1 deg/30 m
+    # drop, both scaled by sin(inc), add to or take from the tool's curvature: the tolerance
+    tendencies = 0.2 + 0.1
+    turning, length, stalled = _rotate_on_bottom(Simulator(_bent_motor()), 900)
+    assert stalled == 0 and length > 3.0
+    assert turning / length * 30.0 < tendencies
+    bent, length, stalled = _rotate_on_bottom(Simulator(_bent_motor("6 kN.m")), 900)
+    # the weak drive stands all the time (60 rev/min off bottom already needs 7 kN.m at
+    # 1500 m) while the motor drills several metres
+    assert stalled == 900 and length > 3.0
+    assert bent / length * 30.0 == pytest.approx(build, abs=tendencies)
+
+
 def test_a_drive_too_weak_to_drill_ends_the_run_saying_torque():
     # the roadmap's 10 t at 150 rev/min needs about twice the weak drive's torque: it stalls
     # on bottom at once, and the run ends after stall_time naming what the rig lacked
