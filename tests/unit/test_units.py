@@ -168,3 +168,39 @@ def test_parse_quantity_gives_a_finite_number_or_a_unit_error(text, kind):
         assert str(exc)
         return
     assert isinstance(value, float) and math.isfinite(value), (text, kind, value)
+
+
+@pytest.mark.parametrize("cache", ["writable", "unusable"])
+def test_the_registry_is_the_same_with_its_cache_or_without(tmp_path, cache):
+    # pint's parsed definitions are cached in the user's cache folder; a folder that cannot
+    # be made (here under a file) leaves the registry parsed as before, with no error
+    import os
+    import subprocess
+    import sys
+
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    folder = tmp_path / "cache" if cache == "writable" else blocker / "below-a-file"
+    code = (
+        "from drillsim.units import parse_quantity as q; "
+        "print(q('12.25 in', 'length'), q('10.5 ppg', 'density'), q('650 gpm', 'flow_rate'))"
+    )
+    env = {**os.environ, "XDG_CACHE_HOME": str(folder)}
+    outs = [
+        subprocess.run(
+            [sys.executable, "-W", "error", "-c", code],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.split()
+        for _ in range(2)  # the first fills the cache, the second reads it
+    ]
+    # by hand: 12.25 x 0.0254 m; 10.5 x 0.45359237 kg / 3.785411784e-3 m^3; 650 x
+    # 3.785411784e-3 m^3 / 60 s (exact definitions of the inch, pound and US gallon)
+    expected = [12.25 * 0.0254, 10.5 * 0.45359237 / 3.785411784e-3, 650 * 3.785411784e-3 / 60]
+    for out in outs:
+        # 1e-12: the registry's factors against the hand's, both exact definitions
+        assert [float(x) for x in out] == pytest.approx(expected, rel=1e-12)
+    if cache == "writable":
+        assert any((folder / "pint").iterdir())  # the cache was used
