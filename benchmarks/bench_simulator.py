@@ -61,6 +61,13 @@ if kind == "long":
     # default rig's 60 kN.m drive gives at 160 rev/min (41 kN.m, constant power above 110),
     # and 62 kN.m by 5,400 m; the drive would stall there (an earlier plant only flagged it)
     data["rig"] = {"top_drive": {"max_torque": "120 kN.m"}}
+    pipe = data["drill_string"]["components"][-1]
+    if "tool_joint_makeup_torque" in pipe:
+        # and its pipe's connections: high-torque double-shouldered ones made up to 65,000
+        # ft.lbf (88 kN.m), over the 82 kN.m the string takes at TD (the default's 30,700
+        # ft.lbf would be turned past its make-up below about 4,000 m); a version before
+        # the field drills the same well
+        pipe["tool_joint_makeup_torque"] = "65000 ft*lbf"
 if kind == "step":
     from drillsim.engine import Simulator
     try:

@@ -762,8 +762,9 @@ def _reset(controller, first: Measurements) -> None:
 
 def _violates(sc, sim, truth) -> bool:
     """A hard limit exceeded in truth: WOB over the helical-buckling WOB or the roadmap's
-    ``wob_max``; surface torque over the top drive's rating or the roadmap's ``torque_max``
-    (0.1 % and 1 N or 1 N.m over, to stay clear of round-off)."""
+    ``wob_max``; surface torque over the top drive's rating, the roadmap's ``torque_max`` or
+    the tool joints' make-up torque (0.1 % and 1 N or 1 N.m over, to stay clear of
+    round-off)."""
     road = sc.roadmap_at(sim.hole_depth)
     wob_limit = truth["max_wob"]
     if road.wob_max is not None:
@@ -771,6 +772,8 @@ def _violates(sc, sim, truth) -> bool:
     torque_limit = truth["torque_limit"]
     if road.torque_max is not None:
         torque_limit = min(torque_limit, road.torque_max)
+    if sim.makeup_torque is not None:
+        torque_limit = min(torque_limit, sim.makeup_torque)
     return (
         truth["wob"] > wob_limit * 1.001 + 1.0
         or truth["surface_torque"] > torque_limit * 1.001 + 1.0

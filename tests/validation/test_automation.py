@@ -237,6 +237,20 @@ def test_a_late_torque_reading_stalls_the_drive_again_until_the_limiter_holds_lo
     assert ctl.adr_setpoints["torque"] <= 0.95 * 0.9 ** len(starts) * rating * (1 + 1e-9)
 
 
+def test_the_torque_limiter_holds_under_the_tool_joints_make_up(tmp_path):
+    # the short well drills at 5-6 kN.m; with pipe made up to 4.4 kN.m the roadmap driller
+    # turns its connections past their make-up for most of the well (the unit tests count
+    # that: over a thousand seconds), while the automated driller's torque limiter holds 95 %
+    # of the make-up -- its late, noisy reading overshoots now and then, a few seconds each
+    sc = short(
+        lambda d: d["drill_string"]["components"][-1].update(tool_joint_makeup_torque="4.4 kN.m")
+    )
+    auto = run_scenario(sc, tmp_path, driller="auto").summary
+    assert auto["td_reached"]
+    # under 1 % of the run's seconds (the limiter's overshoots: a few seconds at a time)
+    assert auto["limit_violations"] < 0.01 * auto["simulated_time_s"]
+
+
 def test_unexpected_formation_found_by_the_mse_classifier():
     sc = load_scenario("short")
     # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it

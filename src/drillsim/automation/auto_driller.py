@@ -174,6 +174,8 @@ class AutoDriller:
         self._motor = well.motor is not None
         td = sc.rig.top_drive
         self._top_drive = TopDrive(td.max_rpm, td.max_torque, td.base_rpm, td.inertia)
+        # the driller's torque limit stays under the tool joints' make-up torque too
+        self._makeup = sc.drill_string.makeup_torque
         self._road = _Limited(sc)
         self.reset()
 
@@ -678,8 +680,12 @@ class AutoDriller:
 
     def _torque_setpoint(self, rpm: float, road) -> float:
         """The torque limiter's setpoint at a speed [N.m]: 95 % of the drive's continuous
-        torque there (its torque-speed envelope), under the roadmap's ``torque_max``."""
-        torque = self._limits.torque_share * self._top_drive.torque_limit(rpm)
+        torque there (its torque-speed envelope) or of the tool joints' make-up torque,
+        whichever is lower, under the roadmap's ``torque_max``."""
+        torque = self._top_drive.torque_limit(rpm)
+        if self._makeup is not None and self._makeup < torque:
+            torque = self._makeup
+        torque *= self._limits.torque_share
         return torque if road.torque_max is None else min(torque, road.torque_max)
 
     def _torque_envelope(self, m: Measurements) -> None:

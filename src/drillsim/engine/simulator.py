@@ -113,6 +113,9 @@ _BLOCK_HEADROOM = 2.0  # block height above a stand's length when the stand star
 #: 1.1-1.5 reported): a stalled top drive turns again only when the torque it would need
 #: is that far under its limit -- not on and off every step at the limit.
 _BREAKAWAY = 1.1
+#: A surface torque over the tool joints' make-up torque is said once it comes back under
+#: this share of it (a torque swinging a few percent about the make-up says so once).
+_MAKEUP_HYSTERESIS = 0.95
 
 
 @dataclass
@@ -212,6 +215,12 @@ class Simulator:
     stalled : bool
         It ended for the last reason: a ``"stalled"`` event says what the rig could not
         deliver.
+    makeup_torque : float or None
+        The lowest tool-joint make-up torque of the string [N.m]
+        (:attr:`drillsim.scenario.schema.DrillStringSpec.makeup_torque`), None when the
+        scenario gives none. A surface torque over it is a severity-2 alarm (the connections
+        are turned past their make-up), and a ``"connections"`` event when it comes back
+        under 95 % of it; the run counts it as a limit violation.
     top_drive_stalled : bool
         The top drive stands at its torque limit: the string needed more torque than the
         drive's envelope gives at the speed asked (:meth:`drillsim.equipment.TopDrive.
@@ -254,6 +263,7 @@ class Simulator:
             r.top_drive.max_rpm, r.top_drive.max_torque, r.top_drive.base_rpm, r.top_drive.inertia
         )
         self.pumps = MudPumps(r.pumps.max_pressure, r.pumps.max_flow, r.pumps.max_power)
+        self.makeup_torque = sc.drill_string.makeup_torque
         dw = self.drawworks
         self._line_sums = {
             d: line_sums(dw.lines, dw.sheave_efficiency, d)[0]
@@ -308,6 +318,7 @@ class Simulator:
         self.sss = 0.0
         self.top_drive_stalled = False
         self._stall_start = 0.0
+        self._over_makeup = False
         self.truth: dict = {}
         self._bucket = None
         self._sss_cache: dict = {}
@@ -809,6 +820,9 @@ class Simulator:
                 # the torque the string needs is under the limit
                 self._stall_top_drive(surface_torque, t_lim, rpm)
                 surface_torque = t_lim
+        mu = self.makeup_torque
+        if mu is not None and (surface_torque > mu or self._over_makeup):
+            self._connections(surface_torque, mu)
         st.rotating_weight = self.models.rotating_weight
         if self.crew.stage == "slips":
             # the string hangs in the slips, not on the hook: the hook carries only the
@@ -1021,6 +1035,28 @@ class Simulator:
                 f"until the torque comes under its limit (less WOB, or off bottom)",
             )
         )
+
+    def _connections(self, torque: float, makeup: float) -> None:
+        """The surface torque over the tool joints' make-up torque: a severity-2 alarm on
+        going over, an event on coming back under 95 % of it (the hysteresis keeps a torque
+        that swings about the make-up from saying so every swing)."""
+        t_end = self.t + self.dt
+        if not self._over_makeup and torque > makeup:
+            self._over_makeup = True
+            self.events.append(
+                (
+                    t_end,
+                    "alarm",
+                    f"severity 2: surface torque {torque / 1e3:.1f} kN.m over the tool joints' "
+                    f"make-up torque {makeup / 1e3:.1f} kN.m: the connections are turned past "
+                    "their make-up (less WOB or RPM, or a drive torque limit under it)",
+                )
+            )
+        elif self._over_makeup and torque < _MAKEUP_HYSTERESIS * makeup:
+            self._over_makeup = False
+            self.events.append(
+                (t_end, "connections", "surface torque back under the tool joints' make-up")
+            )
 
     def _release_top_drive(self, why: str) -> None:
         """The stall is over: the drive turns the string again from the next step."""

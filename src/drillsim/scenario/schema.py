@@ -389,6 +389,16 @@ class DrillStringSpec(_Model):
             raise ValueError("the last component (top of the string) must be drill_pipe")
         return self
 
+    @property
+    def makeup_torque(self) -> float | None:
+        """The lowest tool-joint make-up torque of the string's components [N.m], None when
+        none gives one. Every connection carries at most the surface torque (the string's
+        contact friction takes torque off below it), so a surface torque under this value
+        turns no connection past its make-up."""
+        values = [c.tool_joint_makeup_torque for c in self.components]
+        given = [v for v in values if v is not None]
+        return min(given) if given else None
+
 
 class MudSpec(_Model):
     density: Density = Field(ge=800.0, le=2600.0)

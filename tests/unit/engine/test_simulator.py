@@ -436,6 +436,59 @@ def test_a_bent_motor_under_a_stalled_top_drive_builds_like_sliding():
     assert bent / length * 30.0 == pytest.approx(build, abs=tendencies)
 
 
+def _short_with_makeup(makeup):
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["drill_string"]["components"][-1]["tool_joint_makeup_torque"] = makeup
+    return load_scenario(data)
+
+
+def test_a_torque_over_the_tool_joints_make_up_is_an_alarm_until_it_comes_back_under():
+    # drilling at 100 kN and 150 rev/min at 1300 m takes some kN.m at the surface; pipe
+    # whose connections are made up to 80 % of that is turned past its make-up. The drive
+    # has the torque: it turns the string (no stall, no clip), and the plant says so
+    strong = Simulator("short")
+    strong.place(1300.0)
+    for sp in [OFF] * 60 + [ON] * 120:
+        strong.step(sp)
+    needed = strong.truth["surface_torque"]
+    makeup = 0.8 * needed
+    sim = Simulator(_short_with_makeup(f"{makeup} N.m"))
+    assert sim.makeup_torque == pytest.approx(makeup)
+    sim.place(1300.0)
+    for _ in range(60):
+        sim.step(OFF)  # off bottom the string needs far less: nothing said
+    assert not [e for e in sim.events if "make-up" in e[2]]
+    for _ in range(120):
+        m = sim.step(ON)
+    assert not sim.top_drive_stalled and "torque" not in m.clipped
+    # the same string drilled the same way from the same seed: the same torque, turned
+    assert sim.truth["surface_torque"] == needed
+    alarms = [e for e in sim.events if e[1] == "alarm" and "make-up" in e[2]]
+    assert len(alarms) == 1 and alarms[0][2].startswith("severity 2")
+    assert f"make-up torque {makeup / 1e3:.1f} kN.m" in alarms[0][2]
+    for _ in range(120):
+        sim.step(OFF)
+    back = [e for e in sim.events if e[1] == "connections"]
+    assert len(back) == 1 and back[0][0] > alarms[0][0]
+    # without a make-up torque in the scenario there is nothing to hold the torque to
+    assert Simulator(_short_with_makeup(None)).makeup_torque is None
+
+
+def test_a_run_counts_the_torque_over_the_make_up_as_limit_violations(tmp_path):
+    # the roadmap driller drills the short well at about 5-6 kN.m (4.4 kN.m make-up: most
+    # of its drilling turns the connections past it); the rated pipe is never over
+    from drillsim.runner import run_scenario
+
+    over = run_scenario(_short_with_makeup("4.4 kN.m"), tmp_path / "a", driller="roadmap")
+    assert over.summary["limit_violations"] > 1000
+    rated = run_scenario("short", tmp_path / "b", driller="roadmap")
+    assert rated.summary["limit_violations"] == 0
+
+
 def test_a_drive_too_weak_to_drill_ends_the_run_saying_torque():
     # the roadmap's 10 t at 150 rev/min needs about twice the weak drive's torque: it stalls
     # on bottom at once, and the run ends after stall_time naming what the rig lacked
