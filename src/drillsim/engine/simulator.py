@@ -623,10 +623,12 @@ class Simulator:
         st.bit_rpm_mean = bit_rpm_mean
         # the stick-slip severity at the bit's speed: a motor turns the bit at rotary + motor
         # speed, and the bit's velocity weakening acts at that speed, where the friction curve
-        # is flat (the motor's torque follows its dP, not the bit's speed)
+        # is flat (the motor's torque follows its dP, not the bit's speed). A string that
+        # does not turn -- sliding, or standing under a stalled drive -- has no torsional
+        # cycle driven from the surface
         self.sss = (
             self._severity(self.wob, rpm + motor_rpm, sp.soft_torque)
-            if (st.on_bottom and not st.sliding)
+            if (st.on_bottom and not st.sliding and not st.stalled)
             else 0.0
         )
         rop, self.tob, st.whirl = self._bit_law(

@@ -429,11 +429,14 @@ def test_a_bent_motor_under_a_stalled_top_drive_builds_like_sliding():
     turning, length, stalled = _rotate_on_bottom(Simulator(_bent_motor()), 900)
     assert stalled == 0 and length > 3.0
     assert turning / length * 30.0 < tendencies
-    bent, length, stalled = _rotate_on_bottom(Simulator(_bent_motor("6 kN.m")), 900)
+    sim = Simulator(_bent_motor("6 kN.m"))
+    bent, length, stalled = _rotate_on_bottom(sim, 900)
     # the weak drive stands all the time (60 rev/min off bottom already needs 7 kN.m at
     # 1500 m) while the motor drills several metres
     assert stalled == 900 and length > 3.0
     assert bent / length * 30.0 == pytest.approx(build, abs=tendencies)
+    # a string that stands has no stick-slip cycle driven from the surface, as when sliding
+    assert sim.truth["sss"] == 0.0 and sim.truth["rpm"] == 0.0
 
 
 def _short_with_makeup(makeup):
