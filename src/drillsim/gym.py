@@ -38,10 +38,11 @@ with ``control_flow`` ``a[2]`` the flow over 60-100 % of the roadmap's, capped a
 Reward: ``rop_weight ROP / ROP_ref`` (``ROP_ref`` 30 m/h) or, with ``objective="rop_mse"``, the
 ROP over the MSE relative to the episode's first reading, less ``sss_weight`` times the mean
 stick-slip severity of the interval (truth), less ``violation_weight`` per second over a hard
-limit, less ``plan_weight`` times the distance of the bit from the plan [per 10 m]. Each term is
-reported in ``info``. ``terminated`` at TD (or the hole or string end); ``truncated`` when the
-simulated time passes ``max_episode_time``, or when no hole is drilled for the scenario's
-``simulation.stall_time``.
+limit (the WOB over the buckling WOB, the torque over the drive's rating or over the tool
+joints' make-up torque), less ``plan_weight`` times the distance of the bit from the plan
+[per 10 m]. Each term is reported in ``info``. ``terminated`` at TD (or the hole or string
+end); ``truncated`` when the simulated time passes ``max_episode_time``, or when no hole is
+drilled for the scenario's ``simulation.stall_time``.
 
 ``reset(seed=...)`` gives the same episode for the same seed, bit for bit: the seed is the
 simulation's random seed. Scenario randomisation through ``options`` (or ``randomize`` at make
@@ -260,13 +261,17 @@ class DrillingEnv(gymnasium.Env):
         t_end = m.time + self.control_interval
         depth0 = m.hole_depth
         sss_sum, n, violations, mse_sum, mse_n = 0.0, 0, 0, 0.0, 0
+        makeup = sim.makeup_torque
         while m.time < t_end - 1e-9 and not m.done:
             m = sim.step(ctl.step(m))
             tr = sim.truth
             n += 1
             sss_sum += tr["sss"]
+            # the run's hard limits (drillsim.runner): buckling WOB, the drive's rating and
+            # the tool joints' make-up torque
+            torque_limit = tr["torque_limit"] if makeup is None else min(tr["torque_limit"], makeup)
             if tr["wob"] > tr["max_wob"] * 1.001 + 1.0 or (
-                tr["surface_torque"] > tr["torque_limit"] * 1.001 + 1.0
+                tr["surface_torque"] > torque_limit * 1.001 + 1.0
             ):
                 violations += 1
             if m.rig_state == RigState.ROTATING and sim.rop > 0 and tr["bit_rpm_mean"] > 0:

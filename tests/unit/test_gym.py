@@ -101,3 +101,27 @@ def test_a_stalled_rig_truncates_the_episode_rather_than_ending_it_at_a_goal():
             break
     assert truncated and not terminated  # no hole for an hour: not TD
     assert not info["td_reached"]
+
+
+def test_a_torque_over_the_tool_joints_make_up_is_a_violation():
+    # the string of the short well takes about 2 kN.m to turn off bottom and 5-6 kN.m to
+    # drill: pipe made up to 1 kN.m is turned past its make-up whenever it turns (the
+    # driller's torque limiter cannot help off bottom), the rated pipe never
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["drill_string"]["components"][-1]["tool_joint_makeup_torque"] = "1 kN.m"
+    counts = []
+    for sc in (load_scenario(data), "short"):
+        env = DrillingEnv(sc, control_interval=60.0)
+        env.reset(seed=3)
+        steps = 0
+        for _ in range(30):  # half an hour at the window's middle
+            _, _, _, _, info = env.step(np.zeros(2, dtype=np.float32))
+            steps += info["violation_steps"]
+        counts.append((steps, info["reward_terms"]["violations"]))
+    (weak, weak_term), (rated, rated_term) = counts
+    assert weak > 600 and weak_term < 0.0  # well over a third of the half hour
+    assert rated == 0 and rated_term == 0.0
