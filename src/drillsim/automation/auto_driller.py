@@ -733,7 +733,8 @@ class AutoDriller:
                         m.time,
                         "alarm",
                         f"severity 3: the string takes {refs.torque_drilling / 1e3:.1f} kN.m "
-                        "of the top drive's rating off bottom; no WOB can be applied",
+                        "off bottom, all the torque limiter allows (the top drive's rating "
+                        "or the tool joints' make-up); no WOB can be applied",
                     )
                 )
         lim.rpm_cap = min(cap, lim.starve_cap, td.max_rpm)
