@@ -261,17 +261,14 @@ class DrillingEnv(gymnasium.Env):
         t_end = m.time + self.control_interval
         depth0 = m.hole_depth
         sss_sum, n, violations, mse_sum, mse_n = 0.0, 0, 0, 0.0, 0
-        makeup = sim.makeup_torque
         while m.time < t_end - 1e-9 and not m.done:
             m = sim.step(ctl.step(m))
             tr = sim.truth
             n += 1
             sss_sum += tr["sss"]
-            # the run's hard limits (drillsim.runner): buckling WOB, the drive's rating and
-            # the tool joints' make-up torque
-            torque_limit = tr["torque_limit"] if makeup is None else min(tr["torque_limit"], makeup)
+            # the truth's torque limit is the drive's or the tool joints' make-up, the lower
             if tr["wob"] > tr["max_wob"] * 1.001 + 1.0 or (
-                tr["surface_torque"] > torque_limit * 1.001 + 1.0
+                tr["surface_torque"] > tr["torque_limit"] * 1.001 + 1.0
             ):
                 violations += 1
             if m.rig_state == RigState.ROTATING and sim.rop > 0 and tr["bit_rpm_mean"] > 0:

@@ -769,11 +769,9 @@ def _violates(sc, sim, truth) -> bool:
     wob_limit = truth["max_wob"]
     if road.wob_max is not None:
         wob_limit = min(wob_limit, road.wob_max)
-    torque_limit = truth["torque_limit"]
+    torque_limit = truth["torque_limit"]  # the drive's or the joints' make-up, the lower
     if road.torque_max is not None:
         torque_limit = min(torque_limit, road.torque_max)
-    if sim.makeup_torque is not None:
-        torque_limit = min(torque_limit, sim.makeup_torque)
     return (
         truth["wob"] > wob_limit * 1.001 + 1.0
         or truth["surface_torque"] > torque_limit * 1.001 + 1.0

@@ -142,7 +142,7 @@ class StepState:
     hookload: float = 0.0  # true hookload [N]
     surface_torque: float = 0.0  # true [N.m]
     rotating_weight: float = 0.0  # off-bottom rotating hookload [N]
-    torque_limit: float = 0.0  # the top drive's at this speed [N.m]
+    torque_limit: float = 0.0  # the drive's at this speed or the joints' make-up, lower [N.m]
     rpm_request: float = 0.0  # the speed asked of the top drive, within its limits [rev/min]
     stalled: bool = False  # the top drive stands at its torque limit, the string not turning
     tob_turning: float = 0.0  # the TOB the bit would take turning at rpm_request [N.m]
@@ -832,7 +832,9 @@ class Simulator:
             hook_true = 0.0
         st.hookload = hook_true
         st.surface_torque = surface_torque
-        st.torque_limit = t_lim
+        # the hard limit a run counts violations against: the drive's at this speed, or the
+        # tool joints' make-up torque where that is lower
+        st.torque_limit = t_lim if mu is None or mu >= t_lim else mu
 
     def _hole_extension(self, st: StepState) -> None:
         """On bottom the bit advances and the hole bends as the BHA and the rock make it (and
@@ -1109,7 +1111,7 @@ class Simulator:
         length = max(self.hole.depth - self.string.bha_length, 0.0)
         return torsional_windup(self.tob, length, pipe.material.shear_modulus, pipe.polar_moment)
 
-    def _extend(self, ds, sp, sliding, stalled=False):
+    def _extend(self, ds, sp, sliding, stalled):
         """Grow the hole by ``ds`` [m] from the bit, bending as the BHA, bit and rock make it."""
         if ds <= 0:
             return
@@ -1118,18 +1120,18 @@ class Simulator:
             # longer turns with the string, so the hole builds at the motor's dogleg capacity
             # towards the toolface where the string stopped (drawn when it stalled), as when
             # sliding -- but nobody orients it: it holds until the string turns again
-            self.hole.extend(ds, 1.0, self.dls_max, self.toolface, self.formation.walk_rate, _DROP)
-            return
-        lag = self.toolface_lag
-        demand = sp.toolface
-        if self.is_motor and sliding:
-            demand = (demand - self.windup()) % 360.0  # the reactive torque twists it back
-        err = (demand - self.toolface + 180.0) % 360.0 - 180.0
-        self.toolface = (self.toolface + err * (1.0 - math.exp(-self.dt / lag))) % 360.0
-        if self.is_motor:
-            ratio = 1.0 if sliding else 0.0
+            ratio = 1.0
         else:
-            ratio = min(max(sp.steering_ratio, 0.0), 1.0)
+            lag = self.toolface_lag
+            demand = sp.toolface
+            if self.is_motor and sliding:
+                demand = (demand - self.windup()) % 360.0  # the reactive torque twists it back
+            err = (demand - self.toolface + 180.0) % 360.0 - 180.0
+            self.toolface = (self.toolface + err * (1.0 - math.exp(-self.dt / lag))) % 360.0
+            if self.is_motor:
+                ratio = 1.0 if sliding else 0.0
+            else:
+                ratio = min(max(sp.steering_ratio, 0.0), 1.0)
         # seed 8's tool response in vector form; a drop tendency of 0.1 deg/30 m sin(inc)
         self.hole.extend(ds, ratio, self.dls_max, self.toolface, self.formation.walk_rate, _DROP)
 

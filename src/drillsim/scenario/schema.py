@@ -395,9 +395,8 @@ class DrillStringSpec(_Model):
         none gives one. Every connection carries at most the surface torque (the string's
         contact friction takes torque off below it), so a surface torque under this value
         turns no connection past its make-up."""
-        values = [c.tool_joint_makeup_torque for c in self.components]
-        given = [v for v in values if v is not None]
-        return min(given) if given else None
+        given = [c.tool_joint_makeup_torque for c in self.components]
+        return min((v for v in given if v is not None), default=None)
 
 
 class MudSpec(_Model):
