@@ -113,9 +113,14 @@ _BLOCK_HEADROOM = 2.0  # block height above a stand's length when the stand star
 #: 1.1-1.5 reported): a stalled top drive turns again only when the torque it would need
 #: is that far under its limit -- not on and off every step at the limit.
 _BREAKAWAY = 1.1
-#: A surface torque over the tool joints' make-up torque is said once it comes back under
-#: this share of it (a torque swinging a few percent about the make-up says so once).
+#: A surface torque over the tool joints' make-up torque is said to be back once it has stayed
+#: under this share of it (a torque swinging a few percent about the make-up says so once) ...
 _MAKEUP_HYSTERESIS = 0.95
+#: ... for this long [s]: the alarm's off-delay. A torque limiter holding 95 % of the make-up
+#: overshoots it every 5-50 s (the short well with its off-bottom torque at the make-up: 725
+#: alarms in 10 h without it), a chattering alarm by ISA-18.2's measure (three in a minute);
+#: EEMUA 191 suppresses chatter with an off-delay, 60 s its figure for slow process signals.
+_MAKEUP_CLEAR_TIME = 60.0
 
 
 @dataclass
@@ -219,8 +224,8 @@ class Simulator:
         The lowest tool-joint make-up torque of the string [N.m]
         (:attr:`drillsim.scenario.schema.DrillStringSpec.makeup_torque`), None when the
         scenario gives none. A surface torque over it is a severity-2 alarm (the connections
-        are turned past their make-up), and a ``"connections"`` event when it comes back
-        under 95 % of it; the run counts it as a limit violation.
+        are turned past their make-up), and a ``"connections"`` event once it has stayed under
+        95 % of it for 60 s (the alarm's off-delay); the run counts it as a limit violation.
     top_drive_stalled : bool
         The top drive stands at its torque limit: the string needed more torque than the
         drive's envelope gives at the speed asked (:meth:`drillsim.equipment.TopDrive.
@@ -319,6 +324,7 @@ class Simulator:
         self.top_drive_stalled = False
         self._stall_start = 0.0
         self._over_makeup = False
+        self._makeup_clear_since: float | None = None  # [s] under 95 % of it since
         self.truth: dict = {}
         self._bucket = None
         self._sss_cache: dict = {}
@@ -1042,9 +1048,12 @@ class Simulator:
 
     def _connections(self, torque: float, makeup: float) -> None:
         """The surface torque over the tool joints' make-up torque: a severity-2 alarm on
-        going over, an event on coming back under 95 % of it (the hysteresis keeps a torque
-        that swings about the make-up from saying so every swing)."""
+        going over, an event once it has stayed under 95 % of it for a minute (the
+        hysteresis and the off-delay keep a torque that swings about the make-up, or a
+        limiter that overshoots it now and then, from saying so every swing)."""
         t_end = self.t + self.dt
+        if torque >= _MAKEUP_HYSTERESIS * makeup:
+            self._makeup_clear_since = None
         if not self._over_makeup and torque > makeup:
             self._over_makeup = True
             self.events.append(
@@ -1057,7 +1066,12 @@ class Simulator:
                 )
             )
         elif self._over_makeup and torque < _MAKEUP_HYSTERESIS * makeup:
+            if self._makeup_clear_since is None:
+                self._makeup_clear_since = self.t
+            if t_end - self._makeup_clear_since < _MAKEUP_CLEAR_TIME:
+                return
             self._over_makeup = False
+            self._makeup_clear_since = None
             self.events.append(
                 (t_end, "connections", "surface torque back under the tool joints' make-up")
             )

@@ -481,6 +481,40 @@ def test_a_torque_over_the_tool_joints_make_up_is_an_alarm_until_it_comes_back_u
     assert Simulator(_short_with_makeup(None)).makeup_torque is None
 
 
+def test_a_torque_swinging_about_the_make_up_raises_one_alarm_not_one_a_swing():
+    # the same drilling as above, lifted off bottom for 20 s every 80 s: the torque goes over
+    # the make-up and back under 95 % of it each time. A torque limiter overshooting the
+    # make-up does this every few tens of seconds; an alarm a swing is ISA-18.2's chattering
+    # alarm, so the plant says it is back only once it has stayed under for a minute
+    strong = Simulator("short")
+    strong.place(1300.0)
+    for sp in [OFF] * 60 + [ON] * 120:
+        strong.step(sp)
+    makeup = 0.8 * strong.truth["surface_torque"]
+    sim = Simulator(_short_with_makeup(f"{makeup} N.m"))
+    sim.place(1300.0)
+    for _ in range(60):
+        sim.step(OFF)
+    under = []  # the torque at the end of each lift, under 95 % of the make-up
+    for _ in range(5):
+        for _ in range(60):
+            sim.step(ON)
+        last_on = sim.t
+        for _ in range(20):
+            sim.step(OFF)
+        under.append(sim.truth["surface_torque"] < 0.95 * makeup)
+    assert all(under)  # the swing is real: each lift takes the torque back under
+    alarms = [e for e in sim.events if e[1] == "alarm" and "make-up" in e[2]]
+    assert len(alarms) == 1
+    assert not [e for e in sim.events if e[1] == "connections"]
+    for _ in range(70):  # under for over a minute: said once
+        sim.step(OFF)
+    back = [e for e in sim.events if e[1] == "connections"]
+    assert len(back) == 1
+    # a minute after the last time on bottom, not before
+    assert back[0][0] >= last_on + 60.0
+
+
 def test_a_run_counts_the_torque_over_the_make_up_as_limit_violations(tmp_path):
     # the roadmap driller drills the short well at about 5-6 kN.m (4.4 kN.m make-up: most
     # of its drilling turns the connections past it); the rated pipe is never over
