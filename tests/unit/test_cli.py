@@ -146,7 +146,7 @@ def test_a_run_that_ends_short_of_td_says_why(tmp_path):
     r = runner.invoke(app, ["run", str(path), "--store", str(tmp_path / "runs"), "--no-exports"])
     assert r.exit_code == 0, r.output
     text = " ".join(r.output.split())  # the console wraps long lines
-    assert "TD not reached -- stalled at 1.0 h: no hole drilled in 1 h" in text
+    assert "TD not reached -- stalled at 1.0 h: under 0.5 m of new hole in 1 h" in text
     assert "could not deliver: flow" in text
 
 

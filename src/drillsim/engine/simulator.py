@@ -215,7 +215,7 @@ class Simulator:
     Attributes
     ----------
     done : bool
-        The run is over: TD, ``simulation.max_time``, or no hole drilled for
+        The run is over: TD, ``simulation.max_time``, or under 0.5 m of new hole in
         ``simulation.stall_time`` (each with its event).
     stalled : bool
         It ended for the last reason: a ``"stalled"`` event says what the rig could not
@@ -1008,7 +1008,7 @@ class Simulator:
                     (
                         t,
                         "stalled",
-                        f"no hole drilled in {self._stall_time / 3600:g} h "
+                        f"under {STALL_PROGRESS:g} m of new hole in {self._stall_time / 3600:g} h "
                         f"(simulation.stall_time): hole at {depth:.1f} m MD, bit at "
                         f"{self.bit_depth:.1f} m, WOB {self.wob / 1e3:.1f} kN, "
                         f"{rpm:.0f} rev/min, flow {flow * 60e3:,.0f} L/min, ROP "

@@ -626,7 +626,7 @@ class SimulationSpec(_Model):
     stall_time: Time | None = Field(
         86400.0,
         ge=3600.0,
-        description="end a run that drills no hole for this long [s] (null: never)",
+        description="end a run that drills under 0.5 m of hole in this long [s] (null: never)",
     )
     connection_times: dict[str, float] = Field(
         default_factory=lambda: {

@@ -63,7 +63,7 @@ def test_alarm_severity_reads_the_event():
     assert alarm_severity("alarm", "severity 1: stick-slip detected") == 1
     assert alarm_severity("mitigation_step", "stick-slip: raise RPM") == 1
     assert alarm_severity("well_control", "kick") == 3
-    assert alarm_severity("stalled", "no hole drilled in 24 h") == 3  # the run is over
+    assert alarm_severity("stalled", "under 0.5 m of new hole in 24 h") == 3  # the run is over
     assert alarm_severity("connection", "connection at 1200 m") == 0
 
 

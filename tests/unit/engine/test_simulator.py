@@ -291,7 +291,7 @@ def test_a_rig_that_cannot_drill_ends_the_run_saying_what_held_it():
     assert m.done and sim.stalled and m.time == pytest.approx(3600.0, abs=sim.dt)
     t, kind, message = sim.events[-1]
     assert kind == "stalled" and t == m.time
-    assert "no hole drilled in 1 h (simulation.stall_time)" in message
+    assert "under 0.5 m of new hole in 1 h (simulation.stall_time)" in message
     assert "flow 0 L/min" in message and "could not deliver: flow" in message
     # without the limit the same rig grinds on
     sim = Simulator(_short(None, WEAK_PUMPS))
