@@ -251,6 +251,21 @@ def test_the_torque_limiter_holds_under_the_tool_joints_make_up(tmp_path):
     assert auto["limit_violations"] < 0.01 * auto["simulated_time_s"]
 
 
+def test_a_make_up_under_the_strings_own_torque_is_named_in_the_drillers_alarm():
+    # the short well's string takes about 1.9 kN.m rotating off bottom at the roadmap's
+    # 150 rev/min (the plant's first make-up alarm says so) and still over 1.2 kN.m with the
+    # RPM stepped down: under a 1 kN.m make-up no WOB can be applied, and the driller's
+    # alarm names the limit that holds it, with its value, not "the rating or the make-up"
+    sc = short(
+        lambda d: d["drill_string"]["components"][-1].update(tool_joint_makeup_torque="1 kN.m")
+    )
+    events = drill_with_plant_events(sc, 900)[0]
+    assert first(events, "alarm", "make-up torque 1.0 kN.m")  # the plant: over it at once
+    alarm = first(events, "alarm", "no WOB can be applied")
+    assert "95% of the tool joints' make-up torque, 1.0 kN.m" in alarm[2]
+    assert "top drive" not in alarm[2]
+
+
 def test_unexpected_formation_found_by_the_mse_classifier():
     sc = load_scenario("short")
     # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it

@@ -452,7 +452,7 @@ class AutoDriller:
         self._follow_formation(m, road)
         r = self._read(m)
         self.readings = r
-        self._torque_envelope(m)
+        self._torque_envelope(m, road)
         box = self._box(road)
         self.window.set_box(*box)
         if r.settled:
@@ -688,7 +688,7 @@ class AutoDriller:
         torque *= self._limits.torque_share
         return torque if road.torque_max is None else min(torque, road.torque_max)
 
-    def _torque_envelope(self, m: Measurements) -> None:
+    def _torque_envelope(self, m: Measurements, road) -> None:
         """Keep RPM where the top drive has the torque to drill (constant power above base).
 
         With the drilling torque ``T`` read now (smoothed over a minute), the highest RPM
@@ -733,11 +733,25 @@ class AutoDriller:
                         m.time,
                         "alarm",
                         f"severity 3: the string takes {refs.torque_drilling / 1e3:.1f} kN.m "
-                        "off bottom, all the torque limiter allows (the top drive's rating "
-                        "or the tool joints' make-up); no WOB can be applied",
+                        f"off bottom, all the torque limiter allows "
+                        f"({self._binding_torque(m.surface_rpm, road)}); no WOB can be applied",
                     )
                 )
         lim.rpm_cap = min(cap, lim.starve_cap, td.max_rpm)
+
+    def _binding_torque(self, rpm: float, road) -> str:
+        """Which limit sets the torque limiter's setpoint at a speed, with its value: the
+        drive's envelope, the tool joints' make-up or the roadmap's ``torque_max``."""
+        limits = [(self._top_drive.torque_limit(rpm), "the top drive's rating at this speed")]
+        if self._makeup is not None:
+            limits.append((self._makeup, "the tool joints' make-up torque"))
+        if road.torque_max is not None:
+            # the roadmap's limit is taken whole, the others at the limiter's share
+            limits.append((road.torque_max / self._limits.torque_share, "the roadmap's torque_max"))
+        value, name = min(limits, key=lambda v: v[0])
+        if name == "the roadmap's torque_max":
+            return f"{name}, {road.torque_max / 1e3:.1f} kN.m"
+        return f"{self._limits.torque_share:.0%} of {name}, {value / 1e3:.1f} kN.m"
 
     def _motor_rpm(self, m: Measurements) -> float:
         """The motor's no-load speed at the flow read [rev/min] (0 without a motor)."""
