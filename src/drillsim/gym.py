@@ -38,11 +38,13 @@ with ``control_flow`` ``a[2]`` the flow over 60-100 % of the roadmap's, capped a
 Reward: ``rop_weight ROP / ROP_ref`` (``ROP_ref`` 30 m/h) or, with ``objective="rop_mse"``, the
 ROP over the MSE relative to the episode's first reading, less ``sss_weight`` times the mean
 stick-slip severity of the interval (truth), less ``violation_weight`` per second over a hard
-limit (the WOB over the buckling WOB, the torque over the drive's rating or over the tool
-joints' make-up torque), less ``plan_weight`` times the distance of the bit from the plan
-[per 10 m]. Each term is reported in ``info``. ``terminated`` at TD (or the hole or string
-end); ``truncated`` when the simulated time passes ``max_episode_time``, or when no hole is
-drilled for the scenario's ``simulation.stall_time``.
+limit, the run's own check of ``limit_violations``
+(:meth:`drillsim.engine.Simulator.over_limit`: the WOB over the buckling WOB or the
+roadmap's ``wob_max``, the torque over the drive's rating, the tool joints' make-up torque or
+the roadmap's ``torque_max``), less ``plan_weight`` times the distance of the bit from the
+plan [per 10 m]. Each term is reported in ``info``. ``terminated`` at TD (or the hole or
+string end); ``truncated`` when the simulated time passes ``max_episode_time``, or when under
+0.5 m of new hole is drilled in the scenario's ``simulation.stall_time``.
 
 ``reset(seed=...)`` gives the same episode for the same seed, bit for bit: the seed is the
 simulation's random seed. Scenario randomisation through ``options`` (or ``randomize`` at make
@@ -266,10 +268,7 @@ class DrillingEnv(gymnasium.Env):
             tr = sim.truth
             n += 1
             sss_sum += tr["sss"]
-            # the truth's torque limit is the drive's or the tool joints' make-up, the lower
-            if tr["wob"] > tr["max_wob"] * 1.001 + 1.0 or (
-                tr["surface_torque"] > tr["torque_limit"] * 1.001 + 1.0
-            ):
+            if sim.over_limit():  # the run's own check (limit_violations)
                 violations += 1
             if m.rig_state == RigState.ROTATING and sim.rop > 0 and tr["bit_rpm_mean"] > 0:
                 mse_sum += mse_unchecked(

@@ -431,7 +431,7 @@ class Runner:
             self._rotating_time += sim.dt
             if truth["sss"] > self._threshold:
                 self._stick_slip_time += sim.dt
-        if _violates(self.scenario, sim, truth):
+        if sim.over_limit():
             self._violations += 1
         for st in m.surveys:
             writer.survey(m.time, *st)
@@ -758,24 +758,6 @@ def _reset(controller, first: Measurements) -> None:
         reset(first)
     else:
         reset()
-
-
-def _violates(sc, sim, truth) -> bool:
-    """A hard limit exceeded in truth: WOB over the helical-buckling WOB or the roadmap's
-    ``wob_max``; surface torque over the top drive's rating, the roadmap's ``torque_max`` or
-    the tool joints' make-up torque (0.1 % and 1 N or 1 N.m over, to stay clear of
-    round-off)."""
-    road = sc.roadmap_at(sim.hole_depth)
-    wob_limit = truth["max_wob"]
-    if road.wob_max is not None:
-        wob_limit = min(wob_limit, road.wob_max)
-    torque_limit = truth["torque_limit"]  # the drive's or the joints' make-up, the lower
-    if road.torque_max is not None:
-        torque_limit = min(torque_limit, road.torque_max)
-    return (
-        truth["wob"] > wob_limit * 1.001 + 1.0
-        or truth["surface_torque"] > torque_limit * 1.001 + 1.0
-    )
 
 
 def _dump_yaml(sc) -> str:

@@ -103,16 +103,28 @@ def test_a_stalled_rig_truncates_the_episode_rather_than_ending_it_at_a_goal():
     assert not info["td_reached"]
 
 
-def test_a_torque_over_the_tool_joints_make_up_is_a_violation():
+def _one_kNm_make_up(data):
+    data["drill_string"]["components"][-1]["tool_joint_makeup_torque"] = "1 kN.m"
+
+
+def _one_kNm_roadmap_torque_max(data):
+    for entry in data["roadmap"]:
+        entry["torque_max"] = "1 kN.m"
+
+
+@pytest.mark.parametrize("limit", [_one_kNm_make_up, _one_kNm_roadmap_torque_max])
+def test_a_torque_over_a_hard_limit_is_a_violation(limit):
     # the string of the short well takes about 2 kN.m to turn off bottom and 5-6 kN.m to
     # drill: pipe made up to 1 kN.m is turned past its make-up whenever it turns (the
-    # driller's torque limiter cannot help off bottom), the rated pipe never
+    # driller's torque limiter cannot help off bottom), and a roadmap's torque_max of 1 kN.m
+    # is passed the same way -- the run counts both (limit_violations), so the env does; the
+    # rated pipe without a torque_max is never over
     import yaml
 
     from drillsim.scenario import scenario_yaml
 
     data = yaml.safe_load(scenario_yaml("short"))
-    data["drill_string"]["components"][-1]["tool_joint_makeup_torque"] = "1 kN.m"
+    limit(data)
     counts = []
     for sc in (load_scenario(data), "short"):
         env = DrillingEnv(sc, control_interval=60.0)

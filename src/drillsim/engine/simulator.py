@@ -344,6 +344,27 @@ class Simulator:
         """Measured depth of the hole [m]."""
         return self.hole.depth
 
+    def over_limit(self) -> bool:
+        """The last step's truth over a hard limit: the WOB over the helical-buckling WOB or
+        the roadmap's ``wob_max``, the surface torque over the run's torque limit (the
+        drive's at this speed or the tool joints' make-up, the lower) or the roadmap's
+        ``torque_max``; 0.1 % and 1 N or 1 N.m over, to stay clear of round-off. The one
+        check of a run's ``limit_violations`` and of the Gymnasium env's violation seconds."""
+        truth = self.truth
+        if not truth:
+            return False
+        road = self.scenario.roadmap_at(self.hole.depth)
+        wob_limit = truth["max_wob"]
+        if road.wob_max is not None and road.wob_max < wob_limit:
+            wob_limit = road.wob_max
+        torque_limit = truth["torque_limit"]
+        if road.torque_max is not None and road.torque_max < torque_limit:
+            torque_limit = road.torque_max
+        return (
+            truth["wob"] > wob_limit * 1.001 + 1.0
+            or truth["surface_torque"] > torque_limit * 1.001 + 1.0
+        )
+
     @property
     def survey_log(self) -> list:
         """Every survey station that reached the surface: ``(md, inc, azi, accepted)``."""

@@ -515,6 +515,46 @@ def test_a_torque_swinging_about_the_make_up_raises_one_alarm_not_one_a_swing():
     assert back[0][0] >= last_on + 60.0
 
 
+def test_over_limit_is_the_truth_over_the_buckling_wob_the_torque_limits_or_the_roadmaps():
+    # drilling at 1300 m and 150 rev/min, by WOB (100 kN, which the plant holds under a
+    # roadmap's wob_max) or by a block fed at 40 m/h (the WOB is what the feed builds, about
+    # 46 kN, whatever the roadmap says): the check reads the step's truth against each limit
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    feed = Setpoints(wob=100e3, rpm=150.0, flow_rate=0.0367, on_bottom=True, block_speed=40 / 3600)
+
+    def drilled(edit=None, sp=ON):
+        data = yaml.safe_load(scenario_yaml("short"))
+        if edit is not None:
+            edit(data)
+        sim = Simulator(load_scenario(data))
+        sim.place(1300.0)
+        assert not sim.over_limit()  # no step yet: nothing to check
+        for s in [OFF] * 60 + [sp] * 180:
+            sim.step(s)
+        return sim
+
+    plain = drilled()
+    torque = plain.truth["surface_torque"]
+    assert not plain.over_limit()  # under the buckling WOB and the drive's rating
+    fed = drilled(sp=feed)
+    wob = fed.truth["wob"]
+    assert not fed.over_limit() and wob < 0.5 * fed.truth["max_wob"]
+
+    def road(**limits):
+        return lambda d: [e.update(limits) for e in d["roadmap"]]
+
+    # the roadmap's limits at 90 % of what the string carries are passed; at 110 % not (the
+    # roadmap's own WOB, which these setpoints do not use, must sit under its wob_max)
+    low_wob = f"{0.5 * wob} N"
+    assert drilled(road(wob=low_wob, wob_max=f"{0.9 * wob} N"), feed).over_limit()
+    assert not drilled(road(wob=low_wob, wob_max=f"{1.1 * wob} N"), feed).over_limit()
+    assert drilled(road(torque_max=f"{0.9 * torque} N.m")).over_limit()
+    assert not drilled(road(torque_max=f"{1.1 * torque} N.m")).over_limit()
+
+
 def test_a_run_counts_the_torque_over_the_make_up_as_limit_violations(tmp_path):
     # the roadmap driller drills the short well at about 5-6 kN.m (4.4 kN.m make-up: most
     # of its drilling turns the connections past it); the rated pipe is never over
