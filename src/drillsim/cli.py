@@ -978,7 +978,7 @@ def replay(
     console.print(f"results in {output}", soft_wrap=True, markup=False)
 
 
-@app.command()
+@app.command(context_settings={"ignore_unknown_options": True})
 def convert(
     quantity: str = typer.Argument(..., help='A quantity with its unit, e.g. "10.5 ppg".'),
     to: str = typer.Argument(..., help='Target unit, e.g. "sg".'),

@@ -89,6 +89,17 @@ def test_convert_command():
     assert runner.invoke(app, ["convert", "10 ppg", "m"]).exit_code == 2
 
 
+def test_convert_takes_a_negative_quantity_without_a_double_dash():
+    # "-40 degF" was read as an option "-4"; the two scales cross at -40 (by definition of
+    # both: C = (F - 32) 5/9), and an inch is 25.4 mm exactly
+    res = runner.invoke(app, ["convert", "-40 degF", "degC"])
+    assert res.exit_code == 0 and "= -40 degC" in res.output
+    res = runner.invoke(app, ["convert", "-5 in", "mm"])
+    assert res.exit_code == 0 and "= -127 mm" in res.output
+    # a real unknown option is still refused
+    assert runner.invoke(app, ["convert", "5 in", "mm", "--bogus"]).exit_code == 2
+
+
 def test_bit_table():
     res = runner.invoke(app, ["bit", "--units", "field"])
     assert res.exit_code == 0, res.output
