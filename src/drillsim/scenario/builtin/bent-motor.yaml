@@ -2,9 +2,10 @@
 version: 1
 name: bent-motor
 description: >-
-  The default well with a bent motor instead of the RSS. 3D directional well, 3,324 m MD: kick-off at 600 m, build and turn to 37 deg, a second build
-  and turn to 61 deg, then a drop towards vertical into the third target. The 8 1/2 in section
-  is drilled from the 9 5/8 in shoe at 1,200 m with a push-the-bit RSS through four formations.
+  The default well with a 1.5 deg bent motor instead of the RSS: slide to steer, rotate to
+  hold. 3D directional well, 3,324 m MD: kick-off at 600 m, build and turn to 37 deg, a second
+  build and turn to 61 deg, then a drop towards vertical into the third target. The 8 1/2 in
+  section is drilled from the 9 5/8 in shoe at 1,200 m with the motor through four formations.
 well:
   kickoff_md: 600 m
   dls_max: 3 deg/30m
