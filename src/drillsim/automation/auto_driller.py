@@ -219,7 +219,9 @@ class AutoDriller:
         self.window.margin = c.rpm_amplitude + 5.0
         self.manager = MitigationManager(c.dwell)
         stall_dp = sc.drill_string.bha.stall_dp if self._motor else None
-        self.detector = DysfunctionDetector(c, sc.bit.diameter, stall_dp)
+        self.detector = DysfunctionDetector(
+            c, sc.bit.diameter, stall_dp, mwd_delay=sc.sensors.mwd_delay
+        )
         self.events: list = []
         self._t_prev = None
         self._rock = _Rock()

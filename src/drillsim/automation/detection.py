@@ -5,7 +5,7 @@ What the automated driller watches, apart from what it does about it
 simulator's truth:
 
 - **stick-slip**: the SSS of the MWD bit speed over 20 s, ``(max - min) / (2 mean surface
-  RPM)``, over its threshold;
+  RPM)``, over its threshold, counted once the rotary has turned for the MWD's delay;
 - **buckling**: the surface WOB over ``buckling_margin`` times the helical-buckling WOB of the
   surveyed hole, five readings in a row (not the hookload's noise), rotating only (sliding,
   the surface WOB is mostly wall drag);
@@ -54,12 +54,29 @@ TORQUE_STALL_READINGS = 3
 class StickSlipMonitor:
     """SSS from the MWD bit speed over a moving window of readings.
 
-    ``SSS = (max - min) / (2 mean surface RPM)`` over the last ``window`` seconds.
+    ``SSS = (max - min) / (2 mean surface RPM)`` over the last ``window`` seconds, of the
+    readings taken once the rotary has turned for the MWD's ``delay``: the bit speed the MWD
+    sends is that old, so until then it still shows the bit before the rotary turned (the
+    motor's speed alone after a slide, a standing bit after a connection). A window across
+    that step would read it as an oscillation: on the bent-motor well, (139 - 63) / (2 x 75)
+    = 0.51 at every change from sliding to rotating, over the 0.5 threshold, where the bit
+    speed's own SSS is 0.02-0.04.
+
+    Parameters
+    ----------
+    window : float
+        [s].
+    dt : float
+        Between readings [s].
+    delay : float
+        The MWD's transmission delay [s] (``sensors.mwd_delay``); 0 counts every reading.
     """
 
-    def __init__(self, window: float = 20.0, dt: float = 1.0):
+    def __init__(self, window: float = 20.0, dt: float = 1.0, delay: float = 0.0):
         self._bit = deque(maxlen=max(round(window / dt), 3))
         self._surf = deque(maxlen=self._bit.maxlen)
+        self._skip = max(round(delay / dt), 0)  # readings left out after the rotary starts
+        self._turning = 0  # readings since it started
         self.value = 0.0
 
     @property
@@ -71,12 +88,16 @@ class StickSlipMonitor:
         """Empty the window."""
         self._bit.clear()
         self._surf.clear()
+        self._turning = 0
         self.value = 0.0
 
     def update(self, bit_rpm: float, surface_rpm: float) -> float:
         """Take one reading of the bit and surface speeds [rev/min]; the SSS [-]."""
         if not (math.isfinite(bit_rpm) and surface_rpm > 1.0):
             self.reset()
+            return 0.0
+        if self._turning < self._skip:  # the MWD still sends the bit before the rotary turned
+            self._turning += 1
             return 0.0
         self._bit.append(bit_rpm)
         self._surf.append(surface_rpm)
@@ -118,17 +139,22 @@ class DysfunctionDetector:
         [m].
     stall_dp : float or None
         The motor's stall differential pressure [Pa]; None without a motor.
+    mwd_delay : float
+        The MWD's transmission delay [s] (``sensors.mwd_delay``): the stick-slip monitor
+        leaves out the bit speeds it sends that long after the rotary starts
+        (:class:`StickSlipMonitor`).
     """
 
-    def __init__(self, config, bit_diameter: float, stall_dp: float | None):
+    def __init__(self, config, bit_diameter: float, stall_dp: float | None, mwd_delay: float = 0.0):
         self.config = config
         self.bit_diameter = bit_diameter
         self.stall_dp = stall_dp
+        self.mwd_delay = mwd_delay
         self.reset()
 
     def reset(self) -> None:
         """Forget everything seen."""
-        self.sss_monitor = StickSlipMonitor()
+        self.sss_monitor = StickSlipMonitor(delay=self.mwd_delay)
         # fed every 10 s of drilling: a 5-min window against a 10-min baseline, 1 min dwell
         self.classifier = DysfunctionClassifier(self.bit_diameter, window=30, baseline=60, dwell=6)
         self._classified = -math.inf

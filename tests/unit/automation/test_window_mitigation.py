@@ -5,11 +5,12 @@ import json
 import numpy as np
 import pytest
 
-from drillsim.automation import MitigationManager, OperatingWindow, predicted_rpm_floor
+from drillsim.automation import AutoDriller, MitigationManager, OperatingWindow, predicted_rpm_floor
 from drillsim.automation.detection import DysfunctionDetector, StickSlipMonitor
 from drillsim.automation.window import floor_kernel, project_kernel
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 from drillsim.interface import Measurements, RigState
+from drillsim.scenario import load_scenario
 from drillsim.scenario.schema import AutomationSpec
 from drillsim.wells.default import default_well
 
@@ -140,6 +141,35 @@ def test_stick_slip_monitor_reads_the_bit_speed_oscillation():
     # sampled at 1 Hz the peaks are caught to within sin(72 deg) = 0.95
     assert 0.7 < v <= 0.8
     assert mon.update(float("nan"), 100.0) == 0.0  # pumps off: no MWD reading
+
+
+def test_the_stick_slip_monitor_waits_for_the_mwd_to_see_the_rotary_turn():
+    # the bent-motor well's log at the end of a slide: the bit at the motor's 63-66 rev/min,
+    # then the rotary at 75 rev/min and the bit at about 139 -- but the MWD's bit speed is
+    # 20 s old, so for 20 readings it still sends the motor's speed: a step, not an
+    # oscillation
+    surface = 75.0
+    sent = [65.0] * 19 + [63.0] + [139.0] * 40  # what the MWD sends from the rotary's start
+    counted, naive = StickSlipMonitor(delay=20.0), StickSlipMonitor()
+    values, naive_values = [], []
+    for b in sent:
+        values.append(counted.update(b, surface))
+        naive_values.append(naive.update(b, surface))
+    # counting from the start, the window across the step reads (139 - 63) / (2 x 75) = 0.51,
+    # over the driller's 0.5 threshold: a stick-slip alarm at the end of every slide
+    assert max(naive_values) == pytest.approx((139.0 - 63.0) / (2 * surface))
+    assert max(values) == 0.0  # the steady bit speed once the MWD sees it
+    # the automated driller's monitor waits for the scenario's MWD delay (20 s by default)
+    assert AutoDriller(load_scenario("short")).detector.mwd_delay == 20.0
+    # a real oscillation after the delay is read as before (the test above: 0.7-0.8)
+    osc = StickSlipMonitor(delay=20.0)
+    t = np.arange(80)
+    for b in 100.0 * (1.0 + 0.8 * np.sin(2 * np.pi * 0.2 * t + 0.3)):
+        v = osc.update(b, 100.0)
+    assert 0.7 < v <= 0.8
+    # the pumps off (no MWD reading) or the rotary stopped start the wait again
+    osc.update(float("nan"), 100.0)
+    assert all(osc.update(b, 100.0) == 0.0 for b in (20.0, 180.0) * 10)
 
 
 def _reading(t, rpm, torque):
