@@ -266,6 +266,62 @@ def test_a_make_up_under_the_strings_own_torque_is_named_in_the_drillers_alarm()
     assert "top drive" not in alarm[2]
 
 
+def _a_vibrating_window(ctl, m, samples=40):
+    """Feed the driller's classifier a window of vibrating drilling at the pair of now: the
+    same WOB and bit speed, the torque on bit swinging between 1.2 and 2.2 times its reading
+    and the ROP 30 % down -- MSE up, erratic (table 7.4's vibration or shocks)."""
+    tob, rpm = ctl.readings.tob, ctl.readings.bit_rpm
+    for k in range(samples):
+        ctl.classifier.update(m.wob, rpm, tob * (2.2 if k % 2 else 1.2), 0.7 * m.rop)
+
+
+def _drill_on(sim, ctl, m, steps, each=None):
+    events = []
+    for _ in range(steps):
+        m = sim.step(ctl.step(m))
+        events.extend(ctl.events)
+        ctl.events.clear()
+        if each is not None:
+            each(m)
+    return m, events
+
+
+@pytest.mark.parametrize("persists", [False, True])
+def test_a_vibration_protocol_ends_cleared_or_with_a_critical_alarm(persists):
+    # the classifier is the vibration protocol's only indicator. It was not fed while a
+    # protocol ran, so its verdict never cleared: the protocol held its pair, the optimiser
+    # stopped, to the end of the well. Now a vibration that goes away recovers; one that
+    # persists ends the protocol with a critical alarm within its give-up time (960 s: the
+    # 120 s hold and a whole classifier window, 300 s, with its 60 s dwell, twice)
+    sc = load_scenario("short")
+    sim, ctl = Simulator(sc), AutoDriller(sc)
+    m, _ = _drill_on(sim, ctl, sim.reset(), 2400)  # drilling, the classifier's baseline set
+    assert m.rig_state == RigState.ROTATING and ctl.classifier.label == "normal"
+    _a_vibrating_window(ctl, m)
+    assert ctl.classifier.label == "vibration"  # the test's window is what it means to be
+    start = m.time
+
+    def keep_vibrating(m):
+        if m.rig_state == RigState.ROTATING and m.rop > 0:
+            _a_vibrating_window(ctl, m, samples=2)
+
+    m, events = _drill_on(sim, ctl, m, 1500, keep_vibrating if persists else None)
+    began = first(events, "mitigation", "vibration")
+    assert began[0] <= start + 1.0
+    ended = first(events, "recovered", "vibration")
+    if persists:
+        alarm = first(events, "alarm", "vibration persists")
+        assert alarm[2].startswith("severity 3")
+        # give-up time after the start, then the manager's 180 s of clear
+        assert 960.0 <= alarm[0] - began[0] <= 961.0
+        assert ended[0] - alarm[0] == pytest.approx(180.0, abs=1.0)
+    else:
+        # the driller's own readings refill the window: clear well before the give-up time
+        assert ended[0] - began[0] < 960.0
+        assert not [e for e in events if "vibration persists" in e[2]]
+        assert ctl.manager.code == 0  # the optimiser's again
+
+
 def test_unexpected_formation_found_by_the_mse_classifier():
     sc = load_scenario("short")
     # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it

@@ -51,6 +51,10 @@ _TORQUE_SHARE = 0.95  # the torque limiter's setpoint: this share of the drive's
 _STALL_TORQUE_BACKOFF = 0.9  # a top-drive stall lowers that share by this factor
 _SLIDE_DP_SHARE = 0.8  # sliding, the dP limiter drills at this share of the dP limit
 _TORQUE_MARGIN = 0.85  # the RPM cap leaves this share of the drive's torque for drilling
+#: A vibration protocol whose verdict is not clear this long after its action began [s]
+#: ends with a critical alarm: the action's 120 s hold, then a whole classifier window at
+#: the new pair (30 samples 10 s apart) and its 60 s dwell, twice over
+_VIBRATION_GIVE_UP = 2 * (120.0 + 300.0 + 60.0)
 
 
 @dataclass
@@ -778,7 +782,10 @@ class AutoDriller:
             settled=r.settled,
             max_wob=lim.max_wob,
             wob_setpoint=wob_sp,
-            protocol_running=mgr.active,
+            # the classifier is not fed while a protocol changes the parameters, but it is
+            # the vibration protocol's only indicator: fed then, or its verdict never clears
+            # (the bent-motor well held one 27 h, to TD, with the optimiser stopped)
+            protocol_running=mgr.active and mgr.running.name != "vibration",
             fresh_formation=rock.entered is not None and t - rock.entered < 600.0,
             rpm_setpoint=rpm_sp,
             torque_limit=self._top_drive.torque_limit(rpm_sp),
@@ -809,6 +816,18 @@ class AutoDriller:
                 )
                 self.classifier.reset()
                 clear = True
+        if kind == "vibration" and not clear and t - mgr.running.step_start >= _VIBRATION_GIVE_UP:
+            # the new pair has not cleared it: the driller is told, and the pair is kept
+            self.events.append(
+                (
+                    t,
+                    "alarm",
+                    "severity 3: vibration persists at the mitigated WOB and RPM; check the "
+                    "BHA and the parameters",
+                )
+            )
+            self.classifier.reset()
+            clear = True
         if mgr.update(t, clear) == "recovered":
             self._recovered(kind, m)
 
