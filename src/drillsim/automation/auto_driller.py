@@ -51,6 +51,10 @@ _TORQUE_SHARE = 0.95  # the torque limiter's setpoint: this share of the drive's
 _STALL_TORQUE_BACKOFF = 0.9  # a top-drive stall lowers that share by this factor
 _SLIDE_DP_SHARE = 0.8  # sliding, the dP limiter drills at this share of the dP limit
 _TORQUE_MARGIN = 0.85  # the RPM cap leaves this share of the drive's torque for drilling
+#: An off-bottom torque read this much shallower than the hole [m] (two stands) no longer
+#: gives the torque on bit: the string's own torque grows with the hole (about 10 N.m per
+#: metre at 3 km on the default well), 0.6 kN.m over 60 m against a bit's 2-5 kN.m
+_TORQUE_OFF_STALE = 60.0
 #: A vibration protocol whose verdict is not clear this long after its action began [s]
 #: ends with a critical alarm: the action's 120 s hold, then a whole classifier window at
 #: the new pair (30 samples 10 s apart) and its 60 s dwell, twice over
@@ -62,6 +66,8 @@ class _References:
     """Off-bottom references the rig reads before going back to bottom."""
 
     torque_off: float | None = None  # rotating off bottom [N.m]
+    torque_off_md: float = -math.inf  # the hole depth it was read at [m]
+    torque_off_stale: bool = False  # said so (an event) since the last reading
     spp_off: float | None = None  # circulating off bottom [Pa]
     dp: deque = field(default_factory=lambda: deque(maxlen=5))  # motor dP readings [Pa]
     torque_drilling: float | None = None  # drilling torque, smoothed over a minute [N.m]
@@ -522,11 +528,28 @@ class AutoDriller:
         refs = self._refs
         if m.rig_state in _OFF_BOTTOM and m.surface_rpm > 1.0:
             refs.torque_off = m.surface_torque
+            refs.torque_off_md = m.hole_depth
+            refs.torque_off_stale = False
         if m.rig_state in _OFF_BOTTOM and m.spp > 0:
             refs.spp_off = m.spp
+        fresh = m.hole_depth - refs.torque_off_md <= _TORQUE_OFF_STALE
+        if refs.torque_off is not None and not fresh and not refs.torque_off_stale:
+            # a motor well that slides out of every connection never turns off bottom: the
+            # surface torque less a reference from far up the hole is the string's own
+            # torque, not the bit's (ten times the bit's on the bent-motor well at TD)
+            refs.torque_off_stale = True
+            self.events.append(
+                (
+                    m.time,
+                    "alarm",
+                    f"severity 1: no off-bottom torque read for {_TORQUE_OFF_STALE:g} m of hole "
+                    f"(last at {refs.torque_off_md:.0f} m MD): the torque on bit, the MSE and "
+                    "its classifier wait for the next one (the string turned off bottom)",
+                )
+            )
         tob = (
             max(m.surface_torque - refs.torque_off, 0.0)
-            if (refs.torque_off is not None and m.surface_rpm > 1.0)
+            if (refs.torque_off is not None and fresh and m.surface_rpm > 1.0)
             else None
         )
         bit_rpm = m.surface_rpm + self._motor_rpm(m)

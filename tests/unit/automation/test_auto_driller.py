@@ -1,0 +1,49 @@
+"""The automated driller's reading of the rig: the torque on bit and its off-bottom reference."""
+
+import pytest
+
+from drillsim.automation import AutoDriller
+from drillsim.interface import Measurements, RigState
+from drillsim.scenario import load_scenario
+
+
+def _reading(t, state, depth, torque):
+    return Measurements(
+        time=t, rig_state=state, hookload=1.0e6, surface_torque=torque, surface_rpm=120.0,
+        spp=15e6, flow_in=0.035, flow_out=0.035, block_position=10.0, bit_depth=depth,
+        hole_depth=depth, rop=0.005 if state == RigState.ROTATING else 0.0,
+        wob=80e3 if state == RigState.ROTATING else 0.0, mwd_depth=depth - 12.0,
+        mwd_inc=10.0, mwd_azi=30.0, mwd_toolface=0.0, mwd_bit_rpm=120.0,
+    )  # fmt: skip
+
+
+def test_an_off_bottom_torque_from_far_up_the_hole_gives_no_torque_on_bit():
+    # the torque on bit is the surface torque less the string's own, read turning off bottom.
+    # A motor well that slides out of every connection never reads it again: on the
+    # bent-motor well the surface torque less the reading at the shoe was the whole string's
+    # torque near TD, ten times the bit's, and the MSE classifier read that as vibration
+    ctl = AutoDriller(load_scenario("short"))
+    off = RigState.CONNECTION_TO_BOTTOM
+    on = RigState.ROTATING
+
+    def tob(t, state, depth, torque):
+        ctl.step(_reading(t, state, depth, torque))
+        return ctl.readings.tob
+
+    def stale_alarms():
+        return [e for e in ctl.events if "no off-bottom torque" in e[2]]
+
+    tob(0.0, off, 1200.0, 4000.0)  # turning off bottom at a connection: 4 kN.m
+    assert tob(1.0, on, 1230.0, 7000.0) == pytest.approx(3000.0)
+    # two stands (60 m) of hole past the reading, it still holds
+    assert tob(2.0, on, 1260.0, 7000.0) == pytest.approx(3000.0)
+    assert not stale_alarms()
+    # past them it does not: no torque on bit, said once (information), not every reading
+    assert tob(3.0, on, 1260.5, 7000.0) is None
+    assert tob(4.0, on, 1290.0, 7000.0) is None
+    alarms = stale_alarms()
+    assert len(alarms) == 1 and alarms[0][2].startswith("severity 1")
+    assert "last at 1200 m MD" in alarms[0][2]
+    # the next turn off bottom gives a new reference
+    tob(5.0, off, 1290.0, 4500.0)
+    assert tob(6.0, on, 1291.0, 7000.0) == pytest.approx(2500.0)
