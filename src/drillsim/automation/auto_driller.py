@@ -101,6 +101,7 @@ class _Rock:
     mu_n: int = 0  # readings in that estimate
     floor_key: tuple | None = None  # (name, depth bucket, mu) of the last window prediction
     refs: list | None = None  # ROP and MSE of the first reading (the objective's scales)
+    mse_term: float = 0.0  # the objective's last MSE term [-]
     j_smooth: float | None = None  # smoothed objective
 
 
@@ -436,13 +437,18 @@ class AutoDriller:
             if (tob is not None and m.rop > 0 and m.wob > 0 and bit_rpm > 0)
             else math.nan
         )
-        if not math.isfinite(mse):
-            return rop
         rock = self._rock
         if rock.refs is None:
+            if not math.isfinite(mse):
+                return rop
             rock.refs = [max(rop, 1e-3), max(mse, 1.0)]
-        # Payette-type weighted objective, both terms relative to the formation's first reading
-        return rop / rock.refs[0] - self.config.mse_weight * mse / rock.refs[1]
+        # Payette-type weighted objective, both terms relative to the formation's first
+        # reading. A reading without an MSE (no torque on bit: an off-bottom torque from far
+        # up the hole) keeps the last MSE term, so the objective does not jump by that term
+        # (or to the ROP in m/h) and the optimiser read the jump as a gradient
+        if math.isfinite(mse):
+            rock.mse_term = self.config.mse_weight * mse / rock.refs[1]
+        return rop / rock.refs[0] - rock.mse_term
 
     # -- the step ------------------------------------------------------------------------------
     def step(self, m: Measurements) -> Setpoints:

@@ -47,3 +47,26 @@ def test_an_off_bottom_torque_from_far_up_the_hole_gives_no_torque_on_bit():
     # the next turn off bottom gives a new reference
     tob(5.0, off, 1290.0, 4500.0)
     assert tob(6.0, on, 1291.0, 7000.0) == pytest.approx(2500.0)
+
+
+def test_the_rop_mse_objective_does_not_jump_when_the_torque_on_bit_is_not_known():
+    # the same drilling read throughout -- the same WOB, torque and ROP -- so the same
+    # objective, whether the torque on bit is known or not: without it the MSE term keeps its
+    # last value. It once fell back to the ROP in m/h (18 for 5 mm/s), a jump of the
+    # objective that the optimiser read as a gradient
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data.setdefault("controller", {}).setdefault("automation", {})["objective"] = "rop_mse"
+    ctl = AutoDriller(load_scenario(data))
+    ctl.step(_reading(0.0, RigState.CONNECTION_TO_BOTTOM, 1200.0, 4000.0))
+    known, unknown = [], []
+    for k in range(1, 260):
+        depth = 1200.0 + 0.25 * k  # past 1260 m the reference is more than 60 m up
+        ctl.step(_reading(float(k), RigState.ROTATING, depth, 7000.0))
+        (known if ctl.readings.tob is not None else unknown).append(ctl.status["esc_objective"])
+    assert len(known) > 200 and len(unknown) > 10
+    assert known[-1] == pytest.approx(known[-2], rel=1e-12)  # steady drilling, steady value
+    assert unknown == pytest.approx([known[-1]] * len(unknown), rel=1e-12)
