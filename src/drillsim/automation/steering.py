@@ -240,7 +240,16 @@ class DirectionalDriller:
             except UnreachableTargetError as exc:
                 entry["replanned"] = False
                 entry["closest_approach_m"] = exc.closest_approach
-                self.events.append((m.time, "target", str(exc)))
+                # the planner numbers the targets it was given, the ones still ahead; the
+                # event numbers them as the well does (T3 of three is target 2, not 0)
+                k = len(self.plan.targets) - len(remaining) + exc.target_index
+                self.events.append(
+                    (
+                        m.time,
+                        "target",
+                        str(exc).replace(f"target {exc.target_index} (", f"target {k} (", 1),
+                    )
+                )
         self.events.append(
             (
                 m.time,
