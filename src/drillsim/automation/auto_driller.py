@@ -550,7 +550,7 @@ class AutoDriller:
                     "alarm",
                     f"severity 1: no off-bottom torque read for {_TORQUE_OFF_STALE:g} m of hole "
                     f"(last at {refs.torque_off_md:.0f} m MD): the torque on bit, the MSE and "
-                    "its classifier wait for the next one (the string turned off bottom)",
+                    "its classifier wait for the string to turn off bottom again",
                 )
             )
         tob = (
