@@ -396,15 +396,17 @@ class StringModel:
                 f"bit_depths and hookloads must have the same non-zero length, got "
                 f"{d.size} and {h.size}"
             )
-        geoms = {float(x): self.geometry(float(x)) for x in np.unique(d)}
+        # a log holds many readings at one bit depth (a trip's stands, 1 m bins): the string
+        # at each depth is modelled once per trial friction and its hookload repeated
+        depths, reading_depth = np.unique(d, return_inverse=True)
+        geoms = [self.geometry(float(x)) for x in depths]
 
         def model(mu):
-            out = np.empty_like(d)
-            for k, x in enumerate(d):
-                g = geoms[float(x)]
+            out = np.empty(depths.size)
+            for k, (x, g) in enumerate(zip(depths, geoms, strict=True)):
                 fr = mu if cased_friction is None else np.where(g.cased, cased_friction, mu)
                 out[k] = self.loads(x, mode, friction=fr, geometry=g).hookload
-            return out
+            return out[reading_depth]
 
         def cost(mu):
             r = h - model(mu)

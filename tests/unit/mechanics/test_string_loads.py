@@ -118,6 +118,29 @@ def test_calibration_recovers_a_known_friction(rng):
     assert cal.rms_error < 3e3
 
 
+def test_calibration_models_each_bit_depth_once_however_many_readings_it_has(rng, monkeypatch):
+    # a trip log reads the hookload many times at one depth; ten copies of each reading give
+    # the same mean squared residual at every trial friction, so the same fit, and the string
+    # is modelled as often as for one copy (before, ten times as often)
+    plan = plan_trajectory(TieIn(), [Target(1800.0, 1200.0, 0.0)], 3.0, hold_before=400.0)
+    wb = Wellbore.simple(800.0, 0.2205, 0.2159, 0.3, 0.3)
+    model = StringModel(plan.survey, simple_string(), wb, 1200.0)
+    depths = np.linspace(1000.0, plan.total_depth, 6)
+    hook = np.array([model.loads(d, "pickup", friction=0.25).hookload for d in depths])
+    hook = hook + rng.normal(0.0, 2e3, depths.size)
+    calls = []
+    loads = StringModel.loads
+    monkeypatch.setattr(StringModel, "loads", lambda *a, **k: calls.append(1) or loads(*a, **k))
+    once = model.calibrate_friction(depths, hook, "pickup")
+    n_once = len(calls)
+    calls.clear()
+    tenfold = model.calibrate_friction(np.repeat(depths, 10), np.repeat(hook, 10), "pickup")
+    assert len(calls) == n_once
+    # the same fit: only the mean's rounding over ten copies differs (1e-9 of the friction)
+    assert tenfold.friction == pytest.approx(once.friction, rel=1e-9)
+    assert tenfold.n_points == 60 and once.n_points == 6
+
+
 def test_string_that_does_not_fit_is_an_error():
     fat = DrillString(
         (Component("collar", 0.25, 0.07, 100.0), Component("drill_pipe", 0.127, 0.1086, 1000.0))
