@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import re
 from datetime import datetime
 from pathlib import Path
 
@@ -20,6 +22,7 @@ __all__ = [
     "depth_frame",
     "export_log",
     "log_frame",
+    "write_csv",
 ]
 
 #: Exported columns: (channel, log column), from the one channel table
@@ -119,6 +122,75 @@ def depth_frame(
     return out
 
 
+_CSV_SPECIAL = re.compile(r'[,"\r\n]')
+
+
+def _plain_strings(values: list) -> bool:
+    """Every value a string the CSV writes as it is: not empty, not ``nan``, with no
+    separator, quote or line break."""
+    if not all(type(v) is str for v in values):
+        return False
+    distinct = set(values)
+    return not ({"", "nan"} & distinct or _CSV_SPECIAL.search("\x00".join(distinct)))
+
+
+def write_csv(frame: pd.DataFrame, path, float_format: str = "%.6g") -> Path:
+    """Write ``frame`` to ``path`` as ``frame.to_csv(path, index=False,
+    float_format=float_format)`` writes it, a whole row at a time.
+
+    pandas formats a float column one value at a time in Python (about 1.5 s a million
+    values); one ``%`` of a row's format string formats its values in one call, four times
+    faster, and gives the same text: NaN as an empty field, ``inf`` as ``inf``, integers and
+    strings as they are, pandas' line terminator (``os.linesep``). A frame this does not
+    cover -- a column of another type, a string that is empty, ``nan`` or holds a separator,
+    a quote or a line break, or such a column name -- is written by pandas itself.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+    path : str or Path
+    float_format : str
+        The ``%`` format of the float columns.
+    """
+    path = Path(path)
+    specs, columns = [], []
+    for name in frame.columns:
+        col = frame[name]
+        if _CSV_SPECIAL.search(str(name)):
+            break
+        if col.dtype.kind == "f":
+            values = col.to_numpy(dtype=float)
+            if np.isnan(values).any():  # a NaN is an empty field (pandas' na_rep)
+                specs.append("%s")
+                columns.append([float_format % v if v == v else "" for v in values.tolist()])
+            else:
+                specs.append(float_format)
+                columns.append(values.tolist())
+        elif col.dtype.kind in "iu":
+            specs.append("%d")
+            columns.append(col.tolist())
+        elif pd.api.types.is_string_dtype(col.dtype) and _plain_strings(values := col.tolist()):
+            specs.append("%s")
+            columns.append(values)
+        else:
+            break
+    else:
+        if not specs:  # no columns at all: pandas writes its own
+            frame.to_csv(path, index=False, float_format=float_format)
+            return path
+        fmt = ",".join(specs)
+        sep = os.linesep
+        header = ",".join(str(c) for c in frame.columns)
+        body = sep.join([fmt % row for row in zip(*columns, strict=True)])
+        with path.open("w", newline="") as fh:
+            fh.write(header + sep)
+            if len(frame):
+                fh.write(body + sep)
+        return path
+    frame.to_csv(path, index=False, float_format=float_format)
+    return path
+
+
 def _las_curves(las, frame, skip):
     for col in frame.columns:
         if col in skip:
@@ -162,7 +234,7 @@ def export_log(
     if fmt == "csv":
         text = df.copy()
         text["Time [UTC]"] = df["Time [UTC]"].dt.strftime("%Y-%m-%dT%H:%M:%S.%f").str[:-3] + "Z"
-        text.to_csv(path, index=False, float_format="%.6g")
+        write_csv(text, path, float_format="%.6g")
     elif fmt == "parquet":
         df.to_parquet(path, index=False)
     else:
