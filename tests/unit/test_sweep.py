@@ -1,4 +1,4 @@
-"""Sweeps: the spec, the plan of runs, and a sweep of 8 short runs on a Dask LocalCluster."""
+"""Sweeps: the spec, the plan of runs, and a sweep of 4 short runs on a Dask LocalCluster."""
 
 import pandas as pd
 import pytest
@@ -76,27 +76,28 @@ def test_a_failing_run_is_recorded_not_raised(tmp_path):
     assert row["run_index"] == 3 and row["error"].startswith("ScenarioError")
 
 
-def test_eight_short_runs_on_a_local_cluster_and_the_report(tmp_path, short_55m):
-    # the sweep's machinery is what is tested: eight runs of the 55 m well
+def test_four_short_runs_on_a_local_cluster_and_the_report(tmp_path, short_55m):
+    # the sweep's machinery is what is tested: four runs of the 55 m well (two draws at each
+    # of the grid's two points), two at a time on the two workers
     base = tmp_path / "short-55m.yaml"
     base.write_text(yaml.safe_dump(short_55m))
     seen = []
-    spec = {**SPEC, "scenario": base}
+    spec = {**SPEC, "samples": 2, "scenario": base}
     df = run_sweep(spec, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
-    assert len(df) == 8 and (df["error"] == "").all()
+    assert len(df) == 4 and (df["error"] == "").all()
     assert df["td_reached"].all()
-    assert seen[-1] == (8, 8)
+    assert seen[-1] == (4, 4)
     # the results are a Parquet dataset other tools read; the parameters beside the figures
     again = pd.read_parquet(tmp_path / "results")
-    assert len(again) == 8 and "param:hole.1.friction" in again.columns
-    assert (tmp_path / "runs" / "run-0007").is_dir()
+    assert len(again) == 4 and "param:hole.1.friction" in again.columns
+    assert (tmp_path / "runs" / "run-0003").is_dir()
     # a rerun finds everything done and runs nothing
     seen.clear()
     run_sweep(spec, tmp_path, workers=1, progress=lambda d, n: seen.append((d, n)))
-    assert seen == [(8, 8)]
+    assert seen == [(4, 4)]
     page = sweep_report(tmp_path).read_text()
     assert "Spearman" in page and page.count("<img") == 3
     # another sweep in the same folder is refused
     with pytest.raises(SweepError, match="another sweep"):
         run_sweep({**spec, "seed": 9}, tmp_path)
-    assert len(read_results(tmp_path)) == 8
+    assert len(read_results(tmp_path)) == 4

@@ -186,9 +186,17 @@ def test_one_ctrl_c_stops_a_run_cleanly(tmp_path):
     )
     db = store / RunStore.FILE
     deadline = time.time() + 120
-    while time.time() < deadline and not db.exists():
+    rows = 0
+    while time.time() < deadline and rows < 600 and proc.poll() is None:
+        # drilling: ten simulated minutes of its log committed (bounded wait)
         time.sleep(0.2)
-    time.sleep(3.0)  # drilling by now
+        if db.exists():
+            try:
+                with sqlite3.connect(db, timeout=5.0) as con:
+                    rows = con.execute("SELECT COUNT(*) FROM log").fetchone()[0]
+            except sqlite3.OperationalError:  # the tables not made yet
+                pass
+    assert rows >= 600, "the run did not start drilling"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

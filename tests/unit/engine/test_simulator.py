@@ -439,13 +439,15 @@ def test_a_bent_motor_under_a_stalled_top_drive_builds_like_sliding():
     assert sim.truth["sss"] == 0.0 and sim.truth["rpm"] == 0.0
 
 
-def _short_with_makeup(makeup):
+def _short_with_makeup(makeup, max_time=None):
     import yaml
 
     from drillsim.scenario import load_scenario, scenario_yaml
 
     data = yaml.safe_load(scenario_yaml("short"))
     data["drill_string"]["components"][-1]["tool_joint_makeup_torque"] = makeup
+    if max_time is not None:
+        data.setdefault("simulation", {})["max_time"] = max_time
     return load_scenario(data)
 
 
@@ -557,12 +559,18 @@ def test_over_limit_is_the_truth_over_the_buckling_wob_the_torque_limits_or_the_
 
 def test_a_run_counts_the_torque_over_the_make_up_as_limit_violations(tmp_path):
     # the roadmap driller drills the short well at about 5-6 kN.m (4.4 kN.m make-up: most
-    # of its drilling turns the connections past it); the rated pipe is never over
+    # of its drilling turns the connections past it); the rated pipe is never over. The
+    # first two hours show it: about 6,900 s over the make-up in 7,200 (28,000 in the
+    # whole well's 29,600)
     from drillsim.runner import run_scenario
 
-    over = run_scenario(_short_with_makeup("4.4 kN.m"), tmp_path / "a", driller="roadmap")
+    over = run_scenario(_short_with_makeup("4.4 kN.m", "2 h"), tmp_path / "a", driller="roadmap")
+    assert over.summary["simulated_time_s"] == 7200.0
     assert over.summary["limit_violations"] > 1000
-    rated = run_scenario("short", tmp_path / "b", driller="roadmap")
+    # the short well's own pipe
+    rated = run_scenario(
+        _short_with_makeup("30700 ft*lbf", "2 h"), tmp_path / "b", driller="roadmap"
+    )
     assert rated.summary["limit_violations"] == 0
 
 

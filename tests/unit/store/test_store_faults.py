@@ -8,6 +8,7 @@ import sys
 import time
 
 import pytest
+import yaml
 from typer.testing import CliRunner
 
 from drillsim.cli import app
@@ -52,14 +53,14 @@ def test_a_full_disk_stops_the_run_and_keeps_what_was_committed(tmp_path):
         rs.close()
 
 
-def _run_in_process(store):
+def _run_in_process(store, scenario):
     return subprocess.Popen(
         [
             sys.executable,
             "-m",
             "drillsim.cli",
             "run",
-            "short",
+            str(scenario),
             "--driller",
             "roadmap",  # what is tested is the store's sharing, not the driller
             "--no-exports",
@@ -72,14 +73,18 @@ def _run_in_process(store):
     )
 
 
-def test_two_processes_writing_one_store_and_a_reader_beside_them(tmp_path):
-    procs = [_run_in_process(tmp_path), _run_in_process(tmp_path)]
+def test_two_processes_writing_one_store_and_a_reader_beside_them(tmp_path, short_55m):
+    # the 55 m well: what is tested is the sharing, through its connections and to TD
+    scenario = tmp_path / "short-55m.yaml"
+    scenario.write_text(yaml.safe_dump(short_55m))
+    store = tmp_path / "store"
+    procs = [_run_in_process(store, scenario), _run_in_process(store, scenario)]
     t0 = time.perf_counter()
     sizes = []
     while any(p.poll() is None for p in procs):  # read while they write
         assert time.perf_counter() - t0 < 300
         try:
-            rs = RunStore(tmp_path, create=False)
+            rs = RunStore(store, create=False)
         except FileNotFoundError:
             time.sleep(0.1)
             continue
@@ -96,7 +101,7 @@ def test_two_processes_writing_one_store_and_a_reader_beside_them(tmp_path):
         p.stderr.close()
         assert p.returncode == 0, err
     assert sizes == sorted(sizes) and len(sizes) >= 2  # the log only grows under the reader
-    rs = RunStore(tmp_path, create=False)
+    rs = RunStore(store, create=False)
     try:
         runs = rs.runs()
         assert [r["state"] for r in runs] == ["finished", "finished"]
@@ -144,10 +149,12 @@ def read_only(tmp_path):
                 q.chmod(0o644)
 
 
-def test_a_read_only_store_is_read_and_refuses_a_run(tmp_path, read_only):
+def test_a_read_only_store_is_read_and_refuses_a_run(tmp_path, read_only, short_55m):
     src = tmp_path / "store"
+    scenario = tmp_path / "short-55m.yaml"  # a run to TD, what the store keeps of it
+    scenario.write_text(yaml.safe_dump(short_55m))
     res = CliRunner().invoke(
-        app, ["run", "short", "--driller", "roadmap", "--no-exports", "--store", str(src)]
+        app, ["run", str(scenario), "--driller", "roadmap", "--no-exports", "--store", str(src)]
     )
     assert res.exit_code == 0, res.output
     ro = read_only(src)
