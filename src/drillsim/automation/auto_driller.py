@@ -713,14 +713,16 @@ class AutoDriller:
         self._held.add(m.wob if held else None)
         return block
 
-    def _torque_setpoint(self, rpm: float, road) -> float:
-        """The torque limiter's setpoint at a speed [N.m]: 95 % of the drive's continuous
-        torque there (its torque-speed envelope) or of the tool joints' make-up torque,
-        whichever is lower, under the roadmap's ``torque_max``."""
+    def _rig_torque(self, rpm: float) -> float:
+        """The drive's continuous torque at a speed [rev/min] (its torque-speed envelope) or
+        the tool joints' make-up torque, whichever is lower [N.m]."""
         torque = self._top_drive.torque_limit(rpm)
-        if self._makeup is not None and self._makeup < torque:
-            torque = self._makeup
-        torque *= self._limits.torque_share
+        return self._makeup if self._makeup is not None and self._makeup < torque else torque
+
+    def _torque_setpoint(self, rpm: float, road) -> float:
+        """The torque limiter's setpoint at a speed [N.m]: 95 % of :meth:`_rig_torque`, under
+        the roadmap's ``torque_max``."""
+        torque = self._rig_torque(rpm) * self._limits.torque_share
         return torque if road.torque_max is None else min(torque, road.torque_max)
 
     def _torque_envelope(self, m: Measurements, road) -> None:
@@ -775,18 +777,17 @@ class AutoDriller:
         lim.rpm_cap = min(cap, lim.starve_cap, td.max_rpm)
 
     def _binding_torque(self, rpm: float, road) -> str:
-        """Which limit sets the torque limiter's setpoint at a speed, with its value: the
-        drive's envelope, the tool joints' make-up or the roadmap's ``torque_max``."""
-        limits = [(self._top_drive.torque_limit(rpm), "the top drive's rating at this speed")]
-        if self._makeup is not None:
-            limits.append((self._makeup, "the tool joints' make-up torque"))
-        if road.torque_max is not None:
-            # the roadmap's limit is taken whole, the others at the limiter's share
-            limits.append((road.torque_max / self._limits.torque_share, "the roadmap's torque_max"))
-        value, name = min(limits, key=lambda v: v[0])
-        if name == "the roadmap's torque_max":
-            return f"{name}, {road.torque_max / 1e3:.1f} kN.m"
-        return f"{self._limits.torque_share:.0%} of {name}, {value / 1e3:.1f} kN.m"
+        """Which limit sets :meth:`_torque_setpoint` at a speed, with its value: the drive's
+        envelope, the tool joints' make-up or the roadmap's ``torque_max``."""
+        limit, share = self._rig_torque(rpm), self._limits.torque_share
+        if road.torque_max is not None and road.torque_max < share * limit:
+            return f"the roadmap's torque_max, {road.torque_max / 1e3:.1f} kN.m"
+        name = (
+            "the tool joints' make-up torque"
+            if limit == self._makeup
+            else "the top drive's rating at this speed"
+        )
+        return f"{share:.0%} of {name}, {limit / 1e3:.1f} kN.m"
 
     def _motor_rpm(self, m: Measurements) -> float:
         """The motor's no-load speed at the flow read [rev/min] (0 without a motor)."""
