@@ -243,13 +243,7 @@ class DirectionalDriller:
                 # the planner numbers the targets it was given, the ones still ahead; the
                 # event numbers them as the well does (T3 of three is target 2, not 0)
                 k = len(self.plan.targets) - len(remaining) + exc.target_index
-                self.events.append(
-                    (
-                        m.time,
-                        "target",
-                        str(exc).replace(f"target {exc.target_index} (", f"target {k} (", 1),
-                    )
-                )
+                self.events.append((m.time, "target", f"target {k} {exc.detail}"))
         self.events.append(
             (
                 m.time,

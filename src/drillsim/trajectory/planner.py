@@ -44,14 +44,18 @@ class UnreachableTargetError(ValueError):
     ----------
     target_index : int
         Index of the target in the list given to the planner.
+    detail : str
+        The message after the target's number (``"(T2: tvd ...) cannot be reached ..."``),
+        for a caller that numbers the targets otherwise.
     required_dls : float
         The smallest DLS that reaches it from the given start [deg/30 m] (inf if none does).
     closest_approach : float
         Closest distance to the target of the best path within the limit [m].
     """
 
-    def __init__(self, message: str, target_index: int, required_dls: float, closest: float):
-        super().__init__(message)
+    def __init__(self, detail: str, target_index: int, required_dls: float, closest: float):
+        super().__init__(f"target {target_index} {detail}")
+        self.detail = detail
         self.target_index = target_index
         self.required_dls = required_dls
         self.closest_approach = closest
@@ -285,7 +289,7 @@ def plan_trajectory(
             need = 30.0 / r_max * 180.0 / math.pi if r_max > 0 else math.inf
             closest = _closest_approach(pos, t, tgt.position, radius)
             raise UnreachableTargetError(
-                f"target {i} ({tgt.name or 'unnamed'}: tvd {tgt.tvd:.1f} m, north "
+                f"({tgt.name or 'unnamed'}: tvd {tgt.tvd:.1f} m, north "
                 f"{tgt.north:.1f} m, east {tgt.east:.1f} m) cannot be reached within "
                 f"dls_max = {dls_max:g} deg/30m; it needs at least {need:.2f} deg/30m from "
                 f"md {md:.1f} m (closest approach within the limit {closest:.1f} m)",
