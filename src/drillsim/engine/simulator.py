@@ -849,9 +849,9 @@ class Simulator:
                 # the torque the string needs is under the limit
                 self._stall_top_drive(surface_torque, t_lim, rpm)
                 surface_torque = t_lim
-        mu = self.makeup_torque
-        if mu is not None and (surface_torque > mu or self._over_makeup):
-            self._connections(surface_torque, mu)
+        makeup = self.makeup_torque
+        if makeup is not None and (surface_torque > makeup or self._over_makeup):
+            self._connections(surface_torque, makeup)
         st.rotating_weight = self.models.rotating_weight
         if self.crew.stage == "slips":
             # the string hangs in the slips, not on the hook: the hook carries only the
@@ -861,7 +861,7 @@ class Simulator:
         st.surface_torque = surface_torque
         # the hard limit a run counts violations against: the drive's at this speed, or the
         # tool joints' make-up torque where that is lower
-        st.torque_limit = t_lim if mu is None or mu >= t_lim else mu
+        st.torque_limit = t_lim if makeup is None or makeup >= t_lim else makeup
 
     def _hole_extension(self, st: StepState) -> None:
         """On bottom the bit advances and the hole bends as the BHA and the rock make it (and
