@@ -219,12 +219,16 @@ def test_every_event_is_recorded(short_run):
 
 def test_logged_mse_does_not_swing_with_the_stick_slip(tmp_path):
     from drillsim.runner import run_scenario
+    from drillsim.scenario import load_scenario
 
     # the roadmap pair of the short well sits in full stick-slip (SSS ~1.1): the bit speed
     # oscillates around its mean while the ROP and TOB are those of the mean speed. Teale's
     # MSE of that consistent pair is steady; pairing the ROP with the oscillating speed made
-    # it follow the bit speed (correlation ~1).
-    res = run_scenario("short", tmp_path, driller="roadmap")
+    # it follow the bit speed (correlation ~1). The first hour holds an hour of it (3,561 s
+    # over SSS 0.5; the whole well adds no other state to the pairing)
+    data = load_scenario("short").model_dump()
+    data["simulation"]["max_time"] = 3600.0
+    res = run_scenario(load_scenario(data), tmp_path, driller="roadmap")
     st = RunStore(tmp_path)
     log = st.log(res.run_id)
     st.close()

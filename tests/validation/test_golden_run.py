@@ -10,6 +10,13 @@ runs part. A change that alters the numbers on purpose regenerates the files, in
 commit that says why::
 
     python tests/validation/test_golden_run.py            # writes tests/validation/golden/
+
+Determinism is tested here too, beside the golden run it shares: one scenario and one seed
+give the same log on every run, bit for bit, and another seed does not. The golden run of the
+``short`` well with the automated driller is run a second time in a fresh store; every
+simulated channel of the 1 Hz log is compared through a SHA-256 of its raw float64 bytes (the
+store keeps no wall-clock column in the log), and the events exactly. The seed is recorded
+with the run.
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ import numpy as np
 import pytest
 
 from drillsim.runner import run_scenario
+from drillsim.scenario import load_scenario
 from drillsim.store import RunStore
 
 GOLDEN = Path(__file__).with_name("golden")
@@ -41,7 +49,11 @@ def _digest(frame) -> str:
 
 def capture(scenario: str, driller: str, folder) -> dict:
     """The run's log digest, a sample of its rows, its events and its summary."""
-    res = run_scenario(scenario, folder, driller=driller)
+    return _captured(run_scenario(scenario, folder, driller=driller), folder)
+
+
+def _captured(res, folder) -> dict:
+    """:func:`capture` of a run ``res`` done in ``folder``."""
     store = RunStore(folder)
     log = store.log(res.run_id)
     events = [[round(t, 6), kind, msg] for t, kind, msg in store.events(res.run_id)]
@@ -75,10 +87,66 @@ def _compare(got: dict, want: dict) -> None:
     assert got["summary"] == want["summary"]
 
 
+@pytest.fixture(scope="module")
+def short_auto(tmp_path_factory):
+    """The ``short`` well with the automated driller, run once for the module: its folder and
+    result (the golden comparison and the determinism test's first run)."""
+    folder = tmp_path_factory.mktemp("short-auto")
+    return folder, run_scenario("short", folder, driller="auto")
+
+
 @pytest.mark.parametrize("driller", ["auto", "roadmap"])
-def test_short_run_is_unchanged(tmp_path, driller):
+def test_short_run_is_unchanged(tmp_path, driller, request):
     want = json.loads((GOLDEN / f"short-{driller}.json").read_text())
-    _compare(capture("short", driller, tmp_path), want)
+    if driller == "auto":
+        folder, res = request.getfixturevalue("short_auto")
+        got = _captured(res, folder)
+    else:
+        got = capture("short", driller, tmp_path)
+    _compare(got, want)
+
+
+def _raw_digest(values: np.ndarray) -> str:
+    return hashlib.sha256(np.ascontiguousarray(values, dtype=np.float64)).hexdigest()
+
+
+def _raw(folder, run_id) -> tuple:
+    """A run's log as raw float64 bytes: (digest, columns, events, recorded seed, values)."""
+    store = RunStore(folder)
+    try:
+        log = store.log(run_id)
+        values = log.to_numpy(dtype=np.float64)
+        events = store.events(run_id)
+        recorded_seed = store.runs()[-1]["seed"]
+    finally:
+        store.close()
+    return _raw_digest(values), list(log.columns), events, recorded_seed, values
+
+
+def _seeded_run(folder, seed, max_time=None):
+    sc = load_scenario("short")
+    data = sc.model_dump()
+    data["simulation"]["seed"] = seed
+    if max_time is not None:
+        data["simulation"]["max_time"] = max_time
+    return _raw(folder, run_scenario(load_scenario(data), folder, driller="auto").run_id)
+
+
+def test_same_seed_same_log_bit_for_bit(tmp_path, short_auto):
+    seed = load_scenario("short").simulation.seed
+    a = _raw(short_auto[0], short_auto[1].run_id)
+    b = _seeded_run(tmp_path / "b", seed)
+    assert a[1] == b[1]
+    assert a[0] == b[0]  # every channel, every sample, to the last bit
+    assert a[2] == b[2]  # the same events at the same times
+    assert a[3] == b[3] == seed  # the seed is recorded with the run
+    # another seed: its first hour (the whole well is not needed to tell the noise apart)
+    # against the same hour of the first run
+    c = _seeded_run(tmp_path / "c", seed + 1, max_time=3600.0)
+    n = len(c[4])
+    assert 0 < n < len(a[4])
+    assert _raw_digest(a[4][:n]) == _raw_digest(b[4][:n])
+    assert c[0] != _raw_digest(a[4][:n])  # the sensors' noise follows the seed
 
 
 @pytest.mark.slow
