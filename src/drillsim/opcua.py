@@ -41,9 +41,18 @@ import asyncio
 import contextlib
 import json
 import math
+import os
+import shelve
+import shutil
+import sys
+import tempfile
+import threading
 import time
+import warnings
 from dataclasses import dataclass
 from datetime import datetime, timedelta
+from importlib.metadata import version
+from pathlib import Path
 
 from asyncua import Server, ua
 from asyncua.crypto.permission_rules import PermissionRuleset, User, UserRole
@@ -57,6 +66,100 @@ __all__ = ["NAMESPACE", "READINGS", "SETPOINTS", "NodeController", "RigServer"]
 NAMESPACE = "urn:drillsim:rig"
 #: Beside a display, the longest wall time between two publications of the readings [s].
 PUBLISH_EVERY = 0.05
+#: A node of the standard address space every shelf of it holds (``Server``, i=2253).
+_SHELF_PROBE = "i=2253"
+
+
+def address_space_cache() -> Path:
+    """The folder of the cached standard address space: the user's cache folder
+    (``platformdirs``; ``$XDG_CACHE_HOME/drillsim`` or ``~/.cache/drillsim`` on Linux), one
+    shelf per asyncua version and Python."""
+    import platformdirs
+
+    key = f"asyncua-{version('asyncua')}-py{sys.version_info[0]}.{sys.version_info[1]}"
+    return Path(platformdirs.user_cache_dir("drillsim")) / "opcua-address-space" / key
+
+
+def _shelf_readable(shelf: Path) -> bool:
+    """Whether ``shelf`` is there as asyncua looks for it (the file or its ".db") and opens
+    and gives back the ``Server`` node."""
+    if not (shelf.is_file() or shelf.with_suffix(".db").is_file()):
+        return False
+    try:
+        with shelve.open(str(shelf), "r") as s:
+            return s[_SHELF_PROBE] is not None
+    except Exception:  # half-written, damaged or from another build: not used
+        return False
+
+
+#: One shelf made at a time in a process: dbm picks its module on the first open, and two
+#: threads opening their first shelves at once can find a half-imported one.
+_SHELF_LOCK = threading.Lock()
+
+
+def _make_shelf(folder: Path) -> None:
+    """Make the shelf of the standard address space as ``folder``: built in a private folder
+    beside it and moved into place whole, so that no process ever reads half of one. A shelf
+    once in place is never changed or removed (dbm.dumb opens its data file again at every
+    read, so a server reading it would break); where another process moved its shelf into
+    place first, that one stands. A failure leaves no shelf and raises nothing. Blocks for
+    about 3 s: run in a thread."""
+    with _SHELF_LOCK:
+        if folder.exists():  # made meanwhile by another server of this process
+            return
+        try:
+            folder.parent.mkdir(parents=True, exist_ok=True)
+            build = Path(tempfile.mkdtemp(dir=folder.parent, prefix=".build-"))
+        except OSError:
+            return
+        try:
+            # asyncua's own path: fill an address space from its generated code and shelve it
+            # -- in a server of its own, so that a failure here leaves the served one untouched
+            asyncio.run(Server().iserver.load_standard_address_space(build / "aspace"))
+            # asyncua takes the shelf for present when the file itself or its ".db" exists
+            # (gdbm, sqlite3, ndbm); where this Python has only dbm.dumb, the shelf is
+            # "aspace.dat" and "aspace.dir" and the check would never see it: an empty file
+            # under the shelf's own name makes it (shelve finds the dumb files first)
+            if not (build / "aspace").exists() and not (build / "aspace.db").exists():
+                (build / "aspace").touch()
+            with contextlib.suppress(OSError):  # OSError: a shelf is there already
+                os.rename(build, folder)
+        except Exception:
+            return
+        finally:
+            shutil.rmtree(build, ignore_errors=True)
+
+
+async def init_server(server: Server, cache: Path | None = None) -> None:
+    """``server.init()`` with the standard address space read from a shelf in the user's
+    cache (:func:`address_space_cache`, or the folder ``cache``) rather than built from
+    asyncua's code.
+
+    Building the standard address space takes 1.4 s at every start of a server; reading it
+    from its shelf (asyncua's ``Server.init(shelf_file)``, nodes unpickled as they are read)
+    takes 0.1-0.2 s. The first start on a machine makes the shelf (about 3 s, once per
+    asyncua version and Python). Where the cache folder cannot be written the server starts
+    as asyncua's ``init()`` starts it; so it does beside a shelf that does not read back,
+    with a warning naming the folder to remove.
+    """
+    try:
+        folder = address_space_cache() if cache is None else Path(cache)
+    except Exception:  # no cache folder can be named on this machine
+        folder = None
+    shelf = None
+    if folder is not None:
+        if not folder.exists():
+            await asyncio.to_thread(_make_shelf, folder)
+        if _shelf_readable(folder / "aspace"):
+            shelf = folder / "aspace"
+        elif folder.is_dir():
+            warnings.warn(
+                f"the cached OPC UA address space in {folder} does not read back and is not "
+                "used; remove the folder to have it made again",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+    await server.init(shelf)
 
 
 @dataclass(frozen=True)
@@ -251,7 +354,7 @@ class RigServer:
     # -- the address space -----------------------------------------------------------------------
     async def start(self) -> None:
         srv = self.server
-        await srv.init()
+        await init_server(srv)
         srv.set_endpoint(self.url)
         srv.set_server_name("drillsim rig")
         srv.set_security_policy([ua.SecurityPolicyType.NoSecurity], permission_ruleset=_Rules())

@@ -267,3 +267,77 @@ def test_paused_beside_the_display_stays_paused(tmp_path, serve_process):
         state = json.loads(r.read())
     assert state["run"]["paused"] is True
     assert state["t"] < 10.0
+
+
+# -- the standard address space from its shelf --------------------------------------------------
+
+
+async def _standard_names(server, node_id=ua.ObjectIds.Server, depth=2) -> list:
+    """Browse names under a standard node, ``depth`` levels down, as sorted paths."""
+    out = []
+
+    async def walk(node, path, left):
+        for child in await node.get_children():
+            name = f"{path}/{(await child.read_browse_name()).Name}"
+            out.append(name)
+            if left > 1:
+                await walk(child, name, left - 1)
+
+    await walk(server.get_node(ua.NodeId(node_id)), "", depth)
+    return sorted(out)
+
+
+def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it(tmp_path):
+    # two servers starting at once on a machine without the shelf (two test workers, a display
+    # beside a rig server) each build one; the first moved into place stands
+    from asyncua import Server
+
+    from drillsim.opcua import init_server
+
+    cache = tmp_path / "cache"
+
+    async def both():
+        a, b = Server(), Server()
+        await asyncio.gather(init_server(a, cache=cache), init_server(b, cache=cache))
+        return [await _standard_names(s) for s in (a, b)]
+
+    first, second = _run(both())
+    files = {p.name: p.stat().st_mtime_ns for p in cache.iterdir()}
+    assert "aspace" in files and len(files) > 1  # the shelf and what asyncua looks for
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".build-")]  # cleaned up
+
+    async def third():
+        srv = Server()
+        await init_server(srv, cache=cache)
+        return await _standard_names(srv)
+
+    assert _run(third()) == first == second and len(first) > 50
+    # read, not made again
+    assert {p.name: p.stat().st_mtime_ns for p in cache.iterdir()} == files
+
+
+def test_without_a_usable_shelf_the_server_builds_the_same_space_itself(tmp_path):
+    from asyncua import Server
+
+    from drillsim.opcua import init_server
+
+    async def names(cache):
+        srv = Server()
+        await init_server(srv, cache=cache)
+        return await _standard_names(srv)
+
+    from_shelf = _run(names(None))  # the user's cache: made once, then read
+    # a file where the cache folder would be: no shelf can be made; asyncua builds the space,
+    # the same as the one read from the shelf
+    blocked = tmp_path / "blocked"
+    blocked.write_text("not a folder")
+    assert _run(names(blocked / "shelf")) == from_shelf
+    assert blocked.read_text() == "not a folder"
+    # a shelf whose files are garbage: not used, left as it is, the folder named
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    for name in ("aspace", "aspace.dat", "aspace.dir"):
+        (broken / name).write_bytes(b"\x00garbage")
+    with pytest.warns(RuntimeWarning, match="does not read back.*remove the folder"):
+        assert _run(names(broken)) == from_shelf
+    assert (broken / "aspace.dat").read_bytes() == b"\x00garbage"
