@@ -536,13 +536,22 @@ def calibrate(
         hp = hp[hp["mode"] != "drilling"].reset_index(drop=True)
     has_cased = any(geom(float(d)).cased.any() for d in hp["bin"].unique()) if len(hp) else False
 
+    trials: dict = {}
+
+    def trial(d, m):
+        # the string at a depth in a mode, its geometry checked once for all the fit's trials
+        # (the numbers of model.loads, to the bit)
+        t = trials.get((d, m))
+        if t is None:
+            t = trials[d, m] = model.friction_trials(d, m, geometry=geom(d))
+        return t
+
     def hook_model(x, rows):
         mu_c, mu_o, off = x
         out = np.empty(len(rows))
         for k, (d, m, di, w) in enumerate(rows):
-            g = geom(d)
-            fr = np.where(g.cased, mu_c, mu_o)
-            h = model.loads(d, m, w, 0.0, friction=fr, geometry=g).hookload
+            tr = trial(d, m)
+            h = tr.surface(np.where(tr.geometry.cased, mu_c, mu_o), w)[0]
             out[k] = deadline_reading(max(h, 0.0), dw.lines, sums[di], dw.travelling_weight)
         return out + off
 
@@ -606,7 +615,7 @@ def calibrate(
             for mu in (0.1, 0.2, 0.3, 0.4, 0.5):
                 vals = []
                 for d in depths:
-                    h = model.loads(float(d), m, 0.0, 0.0, friction=mu).hookload
+                    h = trial(float(d), m).surface(mu)[0]
                     vals.append(
                         deadline_reading(max(h, 0.0), dw.lines, sums[di], dw.travelling_weight)
                         + off
@@ -633,10 +642,9 @@ def calibrate(
         mu_c, mu_o, mu_b = x
         out = np.empty(len(rows))
         for k, (d, m, w, n) in enumerate(rows):
-            g = geom(d)
-            fr = np.where(g.cased, mu_c, mu_o)
+            tr = trial(d, m)
             tob = mu_b * w * diameter / 3.0 if m == "drilling" else 0.0
-            t = model.loads(d, m, w, tob, friction=fr, geometry=g).surface_torque
+            t = tr.surface(np.where(tr.geometry.cased, mu_c, mu_o), w, tob)[1]
             out[k] = t + MUD_DAMPING * d * n * 2.0 * math.pi / 60.0
         return out
 

@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 from scipy import optimize
 
-from drillsim._validate import as_array, as_scalar
+from drillsim._validate import as_array, as_scalar, per_course
 from drillsim.drillstring import DrillString, buoyed_weight
 from drillsim.mechanics.buckling import helical_buckling_load, sinusoidal_buckling_load
 from drillsim.mechanics.torque_drag import (
@@ -32,6 +32,7 @@ from drillsim.wellbore import Wellbore
 __all__ = [
     "BucklingResult",
     "CalibrationResult",
+    "FrictionTrials",
     "StringGeometry",
     "StringModel",
 ]
@@ -138,6 +139,75 @@ class CalibrationResult:
     def identifiable(self) -> bool:
         """True if the data pin the friction factor down to better than +/-0.05."""
         return self.friction_std_error < 0.05
+
+
+class FrictionTrials:
+    """Torque & drag of one string with its bit at one depth, in one mode, for many friction
+    factors: the path of a friction fit, which models the same string thousands of times.
+
+    The stations, weights and radii are checked and the course geometry computed once, as
+    :func:`~drillsim.mechanics.torque_drag.torque_drag` checks and computes them; each trial
+    checks its friction factors and runs the soft-string kernel alone. The numbers are those
+    of ``StringModel.loads(bit_depth, mode, wob, tob, friction=...)`` to the last bit
+    (tested): the same kernel on the same arrays (Johancsik et al., 1984, as
+    :func:`~drillsim.mechanics.torque_drag.torque_drag`).
+
+    Parameters
+    ----------
+    model : StringModel
+    bit_depth : float
+        [m].
+    mode : str
+        One of :data:`~drillsim.mechanics.torque_drag.MODES`.
+    geometry : StringGeometry, optional
+        ``model.geometry(bit_depth)``, when the caller has it.
+
+    Examples
+    --------
+    >>> from drillsim.scenario import assemble
+    >>> w = assemble("short")
+    >>> sm = StringModel(w.plan.survey, w.string, w.wellbore, 1200.0)
+    >>> trials = sm.friction_trials(1200.0, "pickup")
+    >>> h, t = trials.surface(0.25)
+    >>> h == sm.loads(1200.0, "pickup", friction=0.25).hookload
+    True
+    """
+
+    def __init__(
+        self, model: StringModel, bit_depth: float, mode: str, geometry: StringGeometry | None
+    ):
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
+        g = geometry if geometry is not None else model.geometry(bit_depth)
+        self.geometry = g
+        self._courses = _course_inputs(
+            g.md, g.inc, g.azi, g.buoyed_weight, g.radius, g.friction, model.correction
+        )
+        self._mode = MODES[mode]
+
+    def surface(self, friction, wob: float = 0.0, tob: float = 0.0) -> tuple[float, float]:
+        """Hookload [N] and surface torque [N.m] at friction factors ``friction`` [-] (one, or
+        one per course of :attr:`geometry`, in [0, 1]), weight on bit ``wob`` [N] and torque
+        on bit ``tob`` [N.m]."""
+        md, aa, ag, gg, cos_m, w, _, r, corr = self._courses
+        mu = per_course("friction", friction, md.size - 1, lo=0.0, hi=1.0)
+        sign, rotating = self._mode
+        tension, torque, _ = td_kernel(
+            md,
+            aa,
+            ag,
+            gg,
+            cos_m,
+            w,
+            mu,
+            r,
+            corr,
+            sign,
+            rotating,
+            -as_scalar("wob", wob, unit="N"),
+            as_scalar("tob", tob, unit="N.m"),
+        )
+        return float(tension[0]), float(torque[0])
 
 
 class StringModel:
@@ -285,6 +355,16 @@ class StringModel:
             correction=self.correction,
         )
 
+    def friction_trials(
+        self, bit_depth: float, mode: str, *, geometry: StringGeometry | None = None
+    ) -> FrictionTrials:
+        """The surface loads with the bit at ``bit_depth`` [m] in ``mode``, for trial after
+        trial of the friction factors (:class:`FrictionTrials`): a fit's path.
+
+        ``geometry``: this model's :meth:`geometry` at ``bit_depth`` when the caller has it.
+        """
+        return FrictionTrials(self, bit_depth, mode, geometry)
+
     def buckling(
         self, bit_depth: float, mode: str = "drilling", wob: float = 0.0, tob: float = 0.0
     ) -> BucklingResult:
@@ -399,13 +479,14 @@ class StringModel:
         # a log holds many readings at one bit depth (a trip's stands, 1 m bins): the string
         # at each depth is modelled once per trial friction and its hookload repeated
         depths, reading_depth = np.unique(d, return_inverse=True)
-        geoms = [self.geometry(float(x)) for x in depths]
+        trials = [self.friction_trials(float(x), mode) for x in depths]
 
         def model(mu):
             out = np.empty(depths.size)
-            for k, (x, g) in enumerate(zip(depths, geoms, strict=True)):
+            for k, tr in enumerate(trials):
+                g = tr.geometry
                 fr = mu if cased_friction is None else np.where(g.cased, cased_friction, mu)
-                out[k] = self.loads(x, mode, friction=fr, geometry=g).hookload
+                out[k] = tr.surface(fr)[0]
             return out[reading_depth]
 
         def cost(mu):

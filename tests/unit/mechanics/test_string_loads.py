@@ -5,6 +5,7 @@ import pytest
 
 from drillsim.drillstring import Component, DrillString
 from drillsim.mechanics import StringModel, vertical_survey
+from drillsim.mechanics.string_loads import FrictionTrials
 from drillsim.trajectory import Target, TieIn, plan_trajectory
 from drillsim.wellbore import Wellbore
 from drillsim.wells import default_well
@@ -129,16 +130,46 @@ def test_calibration_models_each_bit_depth_once_however_many_readings_it_has(rng
     hook = np.array([model.loads(d, "pickup", friction=0.25).hookload for d in depths])
     hook = hook + rng.normal(0.0, 2e3, depths.size)
     calls = []
-    loads = StringModel.loads
-    monkeypatch.setattr(StringModel, "loads", lambda *a, **k: calls.append(1) or loads(*a, **k))
+    surface = FrictionTrials.surface
+    monkeypatch.setattr(
+        FrictionTrials, "surface", lambda *a, **k: calls.append(1) or surface(*a, **k)
+    )
     once = model.calibrate_friction(depths, hook, "pickup")
     n_once = len(calls)
     calls.clear()
     tenfold = model.calibrate_friction(np.repeat(depths, 10), np.repeat(hook, 10), "pickup")
-    assert len(calls) == n_once
+    assert len(calls) == n_once > 0
     # the same fit: only the mean's rounding over ten copies differs (1e-9 of the friction)
     assert tenfold.friction == pytest.approx(once.friction, rel=1e-9)
     assert tenfold.n_points == 60 and once.n_points == 6
+
+
+def test_friction_trials_are_the_string_models_loads_to_the_bit():
+    # a fit's path (the geometry checked once, the kernel alone per trial) against loads()
+    plan = plan_trajectory(TieIn(), [Target(1800.0, 1200.0, 0.0)], 3.0, hold_before=400.0)
+    wb = Wellbore.simple(800.0, 0.2205, 0.2159, 0.3, 0.3)
+    model = StringModel(plan.survey, simple_string(), wb, 1200.0)
+    d = 0.9 * plan.total_depth
+    g = model.geometry(d)
+    per_course = np.where(g.cased, 0.18, 0.33)
+    for mode, wob, tob in (("pickup", 0.0, 0.0), ("rotating", 0.0, 0.0), ("drilling", 8e4, 4e3)):
+        trials = model.friction_trials(d, mode, geometry=g)
+        for fr in (0.0, 0.21, 1.0, per_course):
+            want = model.loads(d, mode, wob, tob, friction=fr)
+            assert trials.surface(fr, wob, tob) == (want.hookload, want.surface_torque)
+    assert model.friction_trials(d, "slackoff").surface(0.3) == (
+        model.loads(d, "slackoff", friction=0.3).hookload,
+        model.loads(d, "slackoff", friction=0.3).surface_torque,
+    )
+    # bad input named as loads() names it
+    with pytest.raises(ValueError, match="friction"):
+        trials.surface(1.2)
+    with pytest.raises(ValueError, match="friction"):
+        trials.surface(np.full(3, 0.2))  # not one per course
+    with pytest.raises(ValueError, match="wob"):
+        trials.surface(0.2, math.nan)
+    with pytest.raises(ValueError, match="mode must be one of"):
+        model.friction_trials(d, "hovering")
 
 
 def test_string_that_does_not_fit_is_an_error():
