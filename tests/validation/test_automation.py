@@ -264,6 +264,8 @@ def test_a_make_up_under_the_strings_own_torque_is_named_in_the_drillers_alarm()
     alarm = first(events, "alarm", "no WOB can be applied")
     assert "95% of the tool joints' make-up torque, 1.0 kN.m" in alarm[2]
     assert "top drive" not in alarm[2]
+    # the torque it names is the drilling torque with the WOB starved, not an off-bottom one
+    assert "with almost no weight on the bit" in alarm[2] and "off bottom" not in alarm[2]
 
 
 def _a_vibrating_window(ctl, m, samples=40):

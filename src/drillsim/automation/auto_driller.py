@@ -769,8 +769,12 @@ class AutoDriller:
                     (
                         m.time,
                         "alarm",
+                        # the drilling torque with the WOB starved to under a fifth of its
+                        # setpoint is the string's own, near enough: it is not an off-bottom
+                        # reading (the string is on bottom, turning)
                         f"severity 3: the string takes {refs.torque_drilling / 1e3:.1f} kN.m "
-                        f"off bottom, all the torque limiter allows "
+                        f"with almost no weight on the bit (the drilling torque over a "
+                        f"minute), all the torque limiter allows "
                         f"({self._binding_torque(m.surface_rpm, road)}); no WOB can be applied",
                     )
                 )
