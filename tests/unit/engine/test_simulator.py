@@ -589,3 +589,24 @@ def test_a_drive_too_weak_to_drill_ends_the_run_saying_torque():
     assert first[1] == "alarm" and "top drive stalled" in first[2] and first[0] < 60.0
     assert last[1] == "stalled" and "0 rev/min" in last[2]
     assert "could not deliver: torque" in last[2]
+
+
+def test_the_stall_distance_is_the_one_stated_where_users_read_it():
+    # the docstrings and the scenario field's description state the distance in words; they
+    # follow the constant the stall check uses, or this fails
+    import ast
+    import importlib.util
+    from pathlib import Path
+
+    from drillsim.engine.simulator import STALL_PROGRESS, Simulator
+    from drillsim.scenario.schema import SimulationSpec
+
+    # the Gymnasium module's docstring read from its source (gymnasium is an extra)
+    gym_source = Path(importlib.util.find_spec("drillsim.gym").origin).read_text()
+    said = f"under {STALL_PROGRESS:g} m of"
+    for where, text in (
+        ("Simulator", Simulator.__doc__),
+        ("drillsim.gym", ast.get_docstring(ast.parse(gym_source))),
+        ("simulation.stall_time", SimulationSpec.model_fields["stall_time"].description),
+    ):
+        assert said in " ".join(text.split()), where
