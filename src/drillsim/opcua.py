@@ -68,6 +68,8 @@ NAMESPACE = "urn:drillsim:rig"
 PUBLISH_EVERY = 0.05
 #: A node of the standard address space every shelf of it holds (``Server``, i=2253).
 _SHELF_PROBE = "i=2253"
+#: A shelf's build folder this old [s] was left by a process that died building it.
+_STALE_BUILD = 3600.0
 
 
 def address_space_cache() -> Path:
@@ -109,6 +111,11 @@ def _make_shelf(folder: Path) -> None:
             return
         try:
             folder.parent.mkdir(parents=True, exist_ok=True)
+            # what a process killed while building left (20 MB each): an hour old, no build
+            # still under way
+            for stale in folder.parent.glob(".build-*"):
+                if time.time() - stale.stat().st_mtime > _STALE_BUILD:
+                    shutil.rmtree(stale, ignore_errors=True)
             build = Path(tempfile.mkdtemp(dir=folder.parent, prefix=".build-"))
         except OSError:
             return

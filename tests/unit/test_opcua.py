@@ -4,7 +4,9 @@ tests/validation/test_opcua_lockstep.py (slow)."""
 
 import asyncio
 import math
+import os
 import socket
+import time
 
 import numpy as np
 import pytest
@@ -295,6 +297,13 @@ def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it
     from drillsim.opcua import init_server
 
     cache = tmp_path / "cache"
+    # what a process killed while building a shelf two hours ago left: removed; one that
+    # another process is building now: left alone
+    stale, building = tmp_path / ".build-stale", tmp_path / ".build-now"
+    for folder in (stale, building):
+        folder.mkdir()
+        (folder / "aspace.dat").write_bytes(b"half")
+    os.utime(stale, (time.time() - 7200.0,) * 2)
 
     async def both():
         a, b = Server(), Server()
@@ -304,7 +313,8 @@ def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it
     first, second = _run(both())
     files = {p.name: p.stat().st_mtime_ns for p in cache.iterdir()}
     assert "aspace" in files and len(files) > 1  # the shelf and what asyncua looks for
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".build-")]  # cleaned up
+    builds = [p.name for p in tmp_path.iterdir() if p.name.startswith(".build-")]
+    assert builds == [".build-now"]  # its own cleaned up, the stale one removed
 
     async def third():
         srv = Server()
