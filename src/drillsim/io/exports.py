@@ -134,7 +134,20 @@ def _plain_strings(values: list) -> bool:
     return not ({"", "nan"} & distinct or _CSV_SPECIAL.search("\x00".join(distinct)))
 
 
-def write_csv(frame: pd.DataFrame, path, float_format: str = "%.6g") -> Path:
+def _cells(values, how: str, a: int, b: int, float_format: str) -> list:
+    """Rows ``[a, b)`` of a column as the row format takes them: floats and integers as
+    Python numbers, a float column with NaN as its text (NaN empty), strings as they are."""
+    part = values[a:b]
+    if how == "list":
+        return part
+    if how == "nan":
+        return [float_format % x if x == x else "" for x in part.tolist()]
+    return part.tolist()
+
+
+def write_csv(
+    frame: pd.DataFrame, path, float_format: str = "%.6g", block_rows: int = 20_000
+) -> Path:
     """Write ``frame`` to ``path`` as ``frame.to_csv(path, index=False,
     float_format=float_format)`` writes it, a whole row at a time.
 
@@ -151,27 +164,34 @@ def write_csv(frame: pd.DataFrame, path, float_format: str = "%.6g") -> Path:
     path : str or Path
     float_format : str
         The ``%`` format of the float columns.
+    block_rows : int
+        Rows formatted and written at a time (at least 1): a long log's text and its
+        values as Python objects are never all in memory at once.
     """
     path = Path(path)
-    specs, columns = [], []
+    if not (isinstance(block_rows, int) and block_rows >= 1):
+        raise ValueError(
+            f"block_rows must be a whole number of rows, 1 or more; got {block_rows!r}"
+        )
+    # each column's format, and its values with how they become cells (_cells): the rows
+    # are made a block at a time, so that a whole log's text and its values as Python
+    # objects are never in memory at once (the default well's log: 270 MB more at the peak)
+    specs, sources = [], []
     for name in frame.columns:
         col = frame[name]
         if _CSV_SPECIAL.search(str(name)):
             break
         if col.dtype.kind == "f":
             values = col.to_numpy(dtype=float)
-            if np.isnan(values).any():  # a NaN is an empty field (pandas' na_rep)
-                specs.append("%s")
-                columns.append([float_format % v if v == v else "" for v in values.tolist()])
-            else:
-                specs.append(float_format)
-                columns.append(values.tolist())
+            nan = bool(np.isnan(values).any())  # a NaN is an empty field (pandas' na_rep)
+            specs.append("%s" if nan else float_format)
+            sources.append((values, "nan" if nan else "array"))
         elif col.dtype.kind in "iu":
             specs.append("%d")
-            columns.append(col.tolist())
+            sources.append((col.to_numpy(), "array"))
         elif pd.api.types.is_string_dtype(col.dtype) and _plain_strings(values := col.tolist()):
             specs.append("%s")
-            columns.append(values)
+            sources.append((values, "list"))
         else:
             break
     else:
@@ -181,11 +201,11 @@ def write_csv(frame: pd.DataFrame, path, float_format: str = "%.6g") -> Path:
         fmt = ",".join(specs)
         sep = os.linesep
         header = ",".join(str(c) for c in frame.columns)
-        body = sep.join([fmt % row for row in zip(*columns, strict=True)])
         with path.open("w", newline="") as fh:
             fh.write(header + sep)
-            if len(frame):
-                fh.write(body + sep)
+            for a in range(0, len(frame), block_rows):
+                columns = [_cells(v, how, a, a + block_rows, float_format) for v, how in sources]
+                fh.write(sep.join([fmt % row for row in zip(*columns, strict=True)]) + sep)
         return path
     frame.to_csv(path, index=False, float_format=float_format)
     return path

@@ -38,6 +38,17 @@ def test_floats_integers_and_strings_as_pandas_writes_them(tmp_path, rng):
     # NaN is an empty field, inf as written by pandas
     lines = got.decode().splitlines()
     assert lines[1].split(",")[3] == "" and lines[2].split(",")[3] == "inf"
+    # written a block of rows at a time: the same text whatever the block, one that divides
+    # the rows and ones that do not, down to a row at a time
+    for block in (1, 7, 100, 250, 499, 500, 501):
+        assert write_csv(frame, tmp_path / "c.csv", block_rows=block).read_bytes() == got, block
+
+
+@pytest.mark.parametrize("block", [0, -3, 2.5, None])
+def test_a_block_that_is_not_a_whole_number_of_rows_is_refused(tmp_path, block):
+    frame = pd.DataFrame({"A [m]": [1.0, 2.0]})
+    with pytest.raises(ValueError, match="block_rows"):
+        write_csv(frame, tmp_path / "a.csv", block_rows=block)
 
 
 @pytest.mark.parametrize(
