@@ -21,12 +21,21 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CHECKPOINT_EVERY", "COMMIT_EVERY", "RunStore", "RunWriter", "StoreError"]
+__all__ = [
+    "CHECKPOINT_EVERY",
+    "COMMIT_EVERY",
+    "LOG_READ_ROWS",
+    "RunStore",
+    "RunWriter",
+    "StoreError",
+]
 
 #: Wall time between two commits of a running writer [s]: what a kill can lose at most.
 COMMIT_EVERY = 0.25
 #: Wall time between two checkpoints of a running run [s]: what a resumed run drills again.
 CHECKPOINT_EVERY = 1.0
+#: Log rows read from the store at a time by :meth:`RunStore.log`.
+LOG_READ_ROWS = 20_000
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
@@ -235,18 +244,21 @@ class RunStore:
         import pandas as pd
 
         chans = self.channels(run_id)
-        rows = self.db.execute(
-            "SELECT t, data FROM log WHERE run_id = ? ORDER BY t", (run_id,)
-        ).fetchall()
-        t = np.array([r[0] for r in rows], dtype=float)
+        cur = self.db.execute("SELECT t, data FROM log WHERE run_id = ? ORDER BY t", (run_id,))
+        # a block of rows at a time: a long run's rows are never all Python objects at once
+        # (the default well's log: 220 MB more at the peak read whole, 106 MB so)
+        times, blocks = [], []
+        while rows := cur.fetchmany(LOG_READ_ROWS):
+            times.append(np.array([r[0] for r in rows], dtype=float))
+            blocks.append(np.frombuffer(b"".join(r[1] for r in rows), dtype=np.float32))
+        t = np.concatenate(times) if times else np.empty(0)
         data = (
-            np.frombuffer(b"".join(r[1] for r in rows), dtype=np.float32).reshape(
-                len(rows), len(chans)
-            )
-            if rows
-            else np.empty((0, len(chans)))
+            np.concatenate(blocks).reshape(t.size, len(chans))
+            if times
+            else np.empty((0, len(chans)), dtype=np.float32)
         )
-        df = pd.DataFrame(data.astype(float), columns=[f"{n} [{u}]" for n, u in chans])
+        del blocks
+        df = pd.DataFrame(data.astype(float), columns=[f"{n} [{u}]" for n, u in chans], copy=False)
         df.index = pd.Index(t, name="time [s]")
         return df
 

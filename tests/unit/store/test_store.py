@@ -115,3 +115,41 @@ def test_a_row_is_stored_as_numpy_casts_it_to_float32(tmp_path):
     expected = np.asarray(row, dtype=np.float32)
     assert log[0].astype(np.float32).tobytes() == expected.tobytes()
     assert np.isnan(log[1][0]) and log[1][1:].astype(np.float32).tobytes() == expected[1:].tobytes()
+
+
+def test_the_log_is_read_a_block_of_rows_at_a_time_the_same_and_in_less_memory(
+    tmp_path, monkeypatch
+):
+    import tracemalloc
+
+    import drillsim.store.sqlite as sqlite_store
+
+    st = RunStore(tmp_path)
+    n_rows, n_chans = 30_000, 40
+    w = st.new_run("long", "name: long\n", [(f"c{k}", "m") for k in range(n_chans)])
+    rng = np.random.default_rng(3)
+    values = rng.normal(size=(n_rows, n_chans))
+    values[::7, 3] = np.nan  # an absent reading
+    for t, row in enumerate(values.tolist()):
+        w.sample(float(t), row)
+    w.finish("finished", {})
+    whole = st.log(w.run_id)
+    np.testing.assert_array_equal(whole.to_numpy(), values.astype(np.float32).astype(float))
+    assert whole.index.name == "time [s]" and whole.index[-1] == n_rows - 1
+    # blocks that do not divide the rows: the same frame to the last bit
+    for block in (1_000, 7_777, n_rows, 10 * n_rows):
+        monkeypatch.setattr(sqlite_store, "LOG_READ_ROWS", block)
+        assert st.log(w.run_id).equals(whole), block
+    # the peak of the read: the float64 frame (1), its float32 rows (0.5) and one block of
+    # rows as Python objects (0.09 at 2,000 rows) -- measured 1.59 frames; not every row as
+    # Python objects at once, nor a second float64 copy (read whole: 6.5 frames)
+    monkeypatch.setattr(sqlite_store, "LOG_READ_ROWS", 2_000)
+    tracemalloc.start()
+    try:
+        st.log(w.run_id)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    frame_bytes = n_rows * n_chans * 8
+    assert peak < 1.9 * frame_bytes, peak / frame_bytes
+    st.close()
