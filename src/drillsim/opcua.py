@@ -61,7 +61,15 @@ from drillsim._validate import as_scalar
 from drillsim.interface import Measurements, RigState, SetpointError, Setpoints
 from drillsim.runner import SETPOINT_LIMITS
 
-__all__ = ["NAMESPACE", "READINGS", "SETPOINTS", "NodeController", "RigServer"]
+__all__ = [
+    "NAMESPACE",
+    "READINGS",
+    "SETPOINTS",
+    "NodeController",
+    "RigServer",
+    "address_space_cache",
+    "init_server",
+]
 
 NAMESPACE = "urn:drillsim:rig"
 #: Beside a display, the longest wall time between two publications of the readings [s].
@@ -114,8 +122,9 @@ def _make_shelf(folder: Path) -> None:
             # what a process killed while building left (20 MB each): an hour old, no build
             # still under way
             for stale in folder.parent.glob(".build-*"):
-                if time.time() - stale.stat().st_mtime > _STALE_BUILD:
-                    shutil.rmtree(stale, ignore_errors=True)
+                with contextlib.suppress(OSError):  # OSError: removed meanwhile
+                    if time.time() - stale.stat().st_mtime > _STALE_BUILD:
+                        shutil.rmtree(stale, ignore_errors=True)
             build = Path(tempfile.mkdtemp(dir=folder.parent, prefix=".build-"))
         except OSError:
             return
@@ -148,6 +157,13 @@ async def init_server(server: Server, cache: Path | None = None) -> None:
     asyncua version and Python). Where the cache folder cannot be written the server starts
     as asyncua's ``init()`` starts it; so it does beside a shelf that does not read back,
     with a warning naming the folder to remove.
+
+    Parameters
+    ----------
+    server : asyncua.Server
+        Not initialised yet.
+    cache : str or Path, optional
+        The shelf's folder; :func:`address_space_cache` if None.
     """
     try:
         folder = address_space_cache() if cache is None else Path(cache)
