@@ -17,6 +17,7 @@ from drillsim.mechanics.strength import GRADES, tensile_yield, torsional_yield
 from drillsim.mechanics.string_loads import (
     BucklingResult,
     CalibrationResult,
+    FrictionTrials,
     StringGeometry,
     StringModel,
     vertical_survey,
@@ -35,6 +36,7 @@ __all__ = [
     "SINUSOIDAL_COEFFICIENT",
     "BucklingResult",
     "CalibrationResult",
+    "FrictionTrials",
     "StringGeometry",
     "StringModel",
     "TorqueDragResult",
