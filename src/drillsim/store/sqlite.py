@@ -258,7 +258,11 @@ class RunStore:
             else np.empty((0, len(chans)), dtype=np.float32)
         )
         del blocks
-        df = pd.DataFrame(data.astype(float), columns=[f"{n} [{u}]" for n, u in chans], copy=False)
+        # column-major, as pandas lays out a frame it copies (each column contiguous), made
+        # once here instead of a row-major copy and then pandas' own
+        df = pd.DataFrame(
+            data.astype(float, order="F"), columns=[f"{n} [{u}]" for n, u in chans], copy=False
+        )
         df.index = pd.Index(t, name="time [s]")
         return df
 

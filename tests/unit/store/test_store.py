@@ -136,6 +136,8 @@ def test_the_log_is_read_a_block_of_rows_at_a_time_the_same_and_in_less_memory(
     whole = st.log(w.run_id)
     np.testing.assert_array_equal(whole.to_numpy(), values.astype(np.float32).astype(float))
     assert whole.index.name == "time [s]" and whole.index[-1] == n_rows - 1
+    # each column contiguous, as pandas lays out a frame it copies (column work stays fast)
+    assert whole["c5 [m]"].to_numpy().strides == (8,)
     # blocks that do not divide the rows: the same frame to the last bit
     for block in (1_000, 7_777, n_rows, 10 * n_rows):
         monkeypatch.setattr(sqlite_store, "LOG_READ_ROWS", block)
