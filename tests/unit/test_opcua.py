@@ -290,8 +290,9 @@ async def _standard_names(server, node_id=ua.ObjectIds.Server, depth=2) -> list:
 
 
 def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it(tmp_path):
-    # two servers starting at once on a machine without the shelf (two test workers, a display
-    # beside a rig server) each build one; the first moved into place stands
+    # two servers starting at once on a machine without the shelf (a display beside a rig
+    # server): in one process the second waits for the first's shelf and reads it (two
+    # processes would each build one, and the first moved into place would stand)
     from asyncua import Server
 
     from drillsim.opcua import init_server

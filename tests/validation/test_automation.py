@@ -314,7 +314,8 @@ def test_a_vibration_protocol_ends_cleared_or_with_a_critical_alarm(persists):
     if persists:
         alarm = first(events, "alarm", "vibration persists")
         assert alarm[2].startswith("severity 3")
-        # give-up time after the start, then the manager's 180 s of clear
+        # give-up time after the start, then the manager's 180 s of clear (to the step: the
+        # driller decides once a 1 s step)
         assert 960.0 <= alarm[0] - began[0] <= 961.0
         assert ended[0] - alarm[0] == pytest.approx(180.0, abs=1.0)
     else:

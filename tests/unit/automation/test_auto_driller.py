@@ -68,5 +68,6 @@ def test_the_rop_mse_objective_does_not_jump_when_the_torque_on_bit_is_not_known
         ctl.step(_reading(float(k), RigState.ROTATING, depth, 7000.0))
         (known if ctl.readings.tob is not None else unknown).append(ctl.status["esc_objective"])
     assert len(known) > 200 and len(unknown) > 10
-    assert known[-1] == pytest.approx(known[-2], rel=1e-12)  # steady drilling, steady value
+    # steady drilling, steady value; 1e-12: the smoothing's float rounding, not a change
+    assert known[-1] == pytest.approx(known[-2], rel=1e-12)
     assert unknown == pytest.approx([known[-1]] * len(unknown), rel=1e-12)

@@ -567,10 +567,12 @@ def test_a_run_counts_the_torque_over_the_make_up_as_limit_violations(tmp_path):
     over = run_scenario(_short_with_makeup("4.4 kN.m", "2 h"), tmp_path / "a", driller="roadmap")
     assert over.summary["simulated_time_s"] == 7200.0
     assert over.summary["limit_violations"] > 1000
-    # the short well's own pipe
-    rated = run_scenario(
-        _short_with_makeup("30700 ft*lbf", "2 h"), tmp_path / "b", driller="roadmap"
-    )
+    # the short well's own pipe, its first two hours
+    from drillsim.scenario import load_scenario
+
+    data = load_scenario("short").model_dump()
+    data["simulation"]["max_time"] = 7200.0
+    rated = run_scenario(load_scenario(data), tmp_path / "b", driller="roadmap")
     assert rated.summary["limit_violations"] == 0
 
 
