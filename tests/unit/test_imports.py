@@ -45,6 +45,7 @@ LAYERS = (
         "drillsim.gym",
         "drillsim.calibration",
         "drillsim.replay",
+        "drillsim.warmup",
     ),
     ("drillsim.sweep", "drillsim.display", "drillsim.opcua", "drillsim.control"),
     ("drillsim.cli",),
