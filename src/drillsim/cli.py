@@ -1169,6 +1169,7 @@ def run(
 
     from drillsim.runner import resume_run, run_scenario
     from drillsim.store import RunStore, StoreError
+    from drillsim.warmup import cold_kernels, warm_up
 
     if resume is not None:
         try:
@@ -1191,6 +1192,36 @@ def run(
     except StoreError as exc:
         console.print(f"[red]{escape(str(exc))}")
         raise typer.Exit(2) from None
+    if steering not in ("auto", "pursuit", "pi", "areas"):
+        raise typer.BadParameter(
+            f"{steering!r}; use auto, pursuit, pi or areas", param_hint="--steering"
+        )
+    if driller is not None and driller not in ("auto", "roadmap"):
+        raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
+    if warm_start is not None:
+        from drillsim.store import RunStore
+
+        rs = RunStore(store)
+        try:
+            rs.optimiser_results(warm_start)
+        except ValueError as exc:
+            raise typer.BadParameter(str(exc), param_hint="--warm-start") from None
+        finally:
+            rs.close()
+        if (driller or sc.controller.driller) != "auto":
+            raise typer.BadParameter(
+                "needs the auto driller (--driller auto)", param_hint="--warm-start"
+            )
+    if cold_kernels():
+        # the first run on this machine (or of this version): the kernels compiled on both
+        # cores before the run rather than one after the other in it (drillsim.warmup)
+        with console.status("compiling drillsim's kernels for this machine (once) ..."):
+            warm = warm_up()
+        console.print(
+            f"compiled {len(warm.cold)} kernels in {warm.wall_time:.1f} s"
+            + (" on two cores" if warm.helper else "")
+            + "; they are kept in numba's cache for the next runs"
+        )
     with Progress(
         TextColumn("[bold]{task.description}"),
         BarColumn(),
@@ -1223,26 +1254,6 @@ def run(
                 simt=f"{m.time / 3600:.1f} h",
             )
 
-        if steering not in ("auto", "pursuit", "pi", "areas"):
-            raise typer.BadParameter(
-                f"{steering!r}; use auto, pursuit, pi or areas", param_hint="--steering"
-            )
-        if driller is not None and driller not in ("auto", "roadmap"):
-            raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
-        if warm_start is not None:
-            from drillsim.store import RunStore
-
-            rs = RunStore(store)
-            try:
-                rs.optimiser_results(warm_start)
-            except ValueError as exc:
-                raise typer.BadParameter(str(exc), param_hint="--warm-start") from None
-            finally:
-                rs.close()
-            if (driller or sc.controller.driller) != "auto":
-                raise typer.BadParameter(
-                    "needs the auto driller (--driller auto)", param_hint="--warm-start"
-                )
         # Ctrl-C asks the run to stop at the next progress call, between two steps (a
         # KeyboardInterrupt inside a compiled kernel would surface as a SystemError); a
         # second Ctrl-C stops at once

@@ -23,9 +23,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import re
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -155,6 +159,31 @@ def test_default_summary_is_unchanged(tmp_path):
     res = run_scenario("default", tmp_path)
     got = {k: v for k, v in res.summary.items() if k not in UNSTABLE}
     assert got == want
+
+
+@pytest.mark.slow
+def test_a_first_run_on_an_empty_kernel_cache_is_the_golden_run(tmp_path):
+    # `drillsim run` on a machine whose numba cache is empty: the warm-up compiles the kernels
+    # on two cores (drillsim.warmup), the helper's half read back from the cache by the run;
+    # the same code, so the golden numbers to the last digit
+    want = json.loads((GOLDEN / "short-auto.json").read_text())
+    store = tmp_path / "store"
+    cmd = [sys.executable, "-m", "drillsim", "run", "short", "--driller", "auto"]
+    out = subprocess.run(
+        [*cmd, "--store", str(store), "--no-exports"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "COLUMNS": "200"},
+        timeout=900,
+        check=False,
+    )
+    assert out.returncode == 0, out.stderr
+    assert re.search(r"compiled \d+ kernels in [\d.]+ s on two cores", out.stdout), out.stdout
+    rs = RunStore(store)
+    run = rs.runs()[-1]
+    rs.close()
+    res = SimpleNamespace(run_id=run["run_id"], summary=run["summary"])
+    _compare(_captured(res, store), want)
 
 
 def _write() -> None:
