@@ -252,9 +252,10 @@ def export_log(
         return path
     df = log_frame(store, run_id, unit_set, names)
     if fmt == "csv":
-        text = df.copy()
-        text["Time [UTC]"] = df["Time [UTC]"].dt.strftime("%Y-%m-%dT%H:%M:%S.%f").str[:-3] + "Z"
-        write_csv(text, path, float_format="%.6g")
+        # the frame is this call's own: its clock column replaced by text in place (a copy of
+        # the default well's log for one column was 64 MB at the run's memory peak)
+        df["Time [UTC]"] = df["Time [UTC]"].dt.strftime("%Y-%m-%dT%H:%M:%S.%f").str[:-3] + "Z"
+        write_csv(df, path, float_format="%.6g")
     elif fmt == "parquet":
         df.to_parquet(path, index=False)
     else:
