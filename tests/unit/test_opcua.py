@@ -274,8 +274,8 @@ def test_paused_beside_the_display_stays_paused(tmp_path, serve_process):
 # -- the standard address space from its shelf --------------------------------------------------
 
 
-async def _standard_names(server, node_id=ua.ObjectIds.Server, depth=2) -> list:
-    """Browse names under a standard node, ``depth`` levels down, as sorted paths."""
+async def _standard_names(server) -> list:
+    """Browse names two levels under the standard Server object, as sorted paths."""
     out = []
 
     async def walk(node, path, left):
@@ -285,7 +285,7 @@ async def _standard_names(server, node_id=ua.ObjectIds.Server, depth=2) -> list:
             if left > 1:
                 await walk(child, name, left - 1)
 
-    await walk(server.get_node(ua.NodeId(node_id)), "", depth)
+    await walk(server.get_node(ua.NodeId(ua.ObjectIds.Server)), "", 2)
     return sorted(out)
 
 

@@ -167,17 +167,27 @@ def drill_with_plant_events(sc, steps, **kw):
     time order, and (time, hole depth) of each step."""
     sim = Simulator(sc)
     ctl = AutoDriller(sc, **kw)
-    m = sim.reset()
-    events, depth = [], []
+    depth = []
+    _, events = _drill_on(
+        sim, ctl, sim.reset(), steps, lambda m: depth.append((m.time, m.hole_depth))
+    )
+    events = sorted(events + sim.events, key=lambda e: e[0])
+    return events, np.array(depth), sim, ctl
+
+
+def _drill_on(sim, ctl, m, steps, each=None):
+    """``steps`` more seconds of the automated driller from the readings ``m``, fewer if the
+    run ends: the last readings and the driller's events; ``each(m)`` after every step."""
+    events = []
     for _ in range(steps):
         m = sim.step(ctl.step(m))
         events.extend(ctl.events)
         ctl.events.clear()
-        depth.append((m.time, m.hole_depth))
+        if each is not None:
+            each(m)
         if m.done:
             break
-    events = sorted(events + sim.events, key=lambda e: e[0])
-    return events, np.array(depth), sim, ctl
+    return m, events
 
 
 def test_top_drive_stall_detected_and_drilled_through():
@@ -275,17 +285,6 @@ def _a_vibrating_window(ctl, m, samples=40):
     tob, rpm = ctl.readings.tob, ctl.readings.bit_rpm
     for k in range(samples):
         ctl.classifier.update(m.wob, rpm, tob * (2.2 if k % 2 else 1.2), 0.7 * m.rop)
-
-
-def _drill_on(sim, ctl, m, steps, each=None):
-    events = []
-    for _ in range(steps):
-        m = sim.step(ctl.step(m))
-        events.extend(ctl.events)
-        ctl.events.clear()
-        if each is not None:
-            each(m)
-    return m, events
 
 
 @pytest.mark.parametrize("persists", [False, True])
