@@ -247,6 +247,7 @@ def test_a_late_torque_reading_stalls_the_drive_again_until_the_limiter_holds_lo
     assert ctl.adr_setpoints["torque"] <= 0.95 * 0.9 ** len(starts) * rating * (1 + 1e-9)
 
 
+@pytest.mark.slow  # the short well to TD: a claim about the whole well
 def test_the_torque_limiter_holds_under_the_tool_joints_make_up(tmp_path):
     # the short well drills at 5-6 kN.m; with pipe made up to 4.4 kN.m the roadmap driller
     # turns its connections past their make-up for most of the well (the unit tests count
@@ -324,6 +325,7 @@ def test_a_vibration_protocol_ends_cleared_or_with_a_critical_alarm(persists):
         assert ctl.manager.code == 0  # the optimiser's again
 
 
+@pytest.mark.slow  # the short well almost to TD, the sand found and drilled through
 def test_unexpected_formation_found_by_the_mse_classifier():
     sc = load_scenario("short")
     # the driller's prognosis misses the sand at 1,280 m TVD: the MSE rise must reveal it
@@ -342,6 +344,7 @@ def test_unexpected_formation_found_by_the_mse_classifier():
     assert ctl.formation.name == "Shale"  # the prognosis still says shale: no cheating
 
 
+@pytest.mark.slow  # the short well to TD twice, cold and warm
 def test_warm_start_reaches_the_optimum_sooner(tmp_path):
     def open_rop(d):
         # no ROP limit and one rock: the optimum is a WOB-RPM point the optimiser must find
