@@ -23,6 +23,7 @@ __all__ = [
     "export_log",
     "log_frame",
     "write_csv",
+    "write_las",
 ]
 
 #: Exported columns: (channel, log column), from the one channel table
@@ -211,6 +212,84 @@ def write_csv(
     return path
 
 
+#: A numeric format :func:`write_las` formats rows with: ``%.Ng`` and the like, no flags.
+_LAS_FLOAT_FORMAT = re.compile(r"%\.\d+[eEfFgG]")
+
+
+def write_las(las, path, fmt: str = "%.6g", block_rows: int = 20_000) -> Path:
+    """Write the LAS file ``las`` to ``path`` as ``las.write(fh, version=2.0, fmt=fmt)``
+    writes it, its data section a whole row at a time.
+
+    lasio formats the data section one value at a time in Python: 1.6 s for the ``short``
+    well's log (29,552 rows of 27 curves), about 11 s for the default well's. Here the header
+    sections are lasio's own, written from the file with its first two rows and the stop it
+    computes from the whole index (the start and step come from those two rows, as lasio
+    takes them); each data row is one ``%`` of a row's format string, lasio's columns: a
+    space, then each value right-aligned in lasio's field width, NaN as the file's null
+    value. The same bytes (tested against lasio on a run's log and on NaN, inf, -0, large
+    and small exponents). A file this does not cover -- wrapped, under two rows, a curve
+    that is not float, a format with flags or a width, a null value that ``fmt`` does not
+    print as lasio does -- is written by lasio itself.
+
+    Parameters
+    ----------
+    las : lasio.LASFile
+        Its header and curves; lasio sets its STRT, STOP and STEP as it writes.
+    path : str or Path
+    fmt : str
+        The ``%`` format of the data [-].
+    block_rows : int
+        Rows formatted and written at a time (at least 1).
+    """
+    import io
+
+    path = Path(path)
+    if not (isinstance(block_rows, int) and block_rows >= 1):
+        raise ValueError(
+            f"block_rows must be a whole number of rows, 1 or more; got {block_rows!r}"
+        )
+    curves = list(las.curves)
+    nrows = len(curves[0].data) if curves else 0
+    null = las.well["NULL"].value if "NULL" in las.well else None
+    fast = (
+        nrows >= 2
+        and str(las.version["WRAP"].value).upper() != "YES"
+        and all(np.asarray(c.data).dtype.kind == "f" for c in curves)
+        and _LAS_FLOAT_FORMAT.fullmatch(fmt) is not None
+        and isinstance(null, int | float)
+        and (np.isnan(null) or fmt % null == str(null))
+    )
+    if not fast:
+        with path.open("w") as fh:
+            las.write(fh, version=2.0, fmt=fmt)
+        return path
+    # lasio's field width: 10, or wider until its format of pi fits with a character to spare
+    width = 10
+    while len(fmt % np.pi) > width - 1:
+        width += 1
+    row_fmt = f" %{width}{fmt[1:]}" * len(curves)
+    data = [np.asarray(c.data, dtype=float) for c in curves]
+    stop = f"{data[0][-1]:.5f}"  # lasio's STOP from the whole index (update_start_stop_step)
+    head = io.StringIO()
+    try:
+        for c, d in zip(curves, data, strict=True):
+            c.data = d[:2]
+        las.write(head, version=2.0, fmt=fmt, STOP=stop)
+    finally:
+        for c, d in zip(curves, data, strict=True):
+            c.data = d
+    text = head.getvalue()
+    start = text.index("\n~A") + 1
+    text = text[: text.index("\n", start) + 1]  # up to the data section's own line
+    with path.open("w") as fh:
+        fh.write(text)
+        for a in range(0, nrows, block_rows):
+            block = np.column_stack([d[a : a + block_rows] for d in data])
+            block[np.isnan(block)] = null
+            fh.write("".join([row_fmt % row + "\n" for row in map(tuple, block.tolist())]))
+    return path
+
+
 def _las_curves(las, frame, skip):
     for col in frame.columns:
         if col in skip:
@@ -247,9 +326,7 @@ def export_log(
         unit = frame.index.name.rsplit(" [", 1)[1].rstrip("]")
         las.append_curve("DEPT", frame.index.to_numpy(dtype=float), unit=unit, descr="hole depth")
         _las_curves(las, frame.drop(columns=["Time [UTC]"]), skip=())
-        with path.open("w") as fh:
-            las.write(fh, version=2.0, fmt="%.6g")
-        return path
+        return write_las(las, path, fmt="%.6g")
     df = log_frame(store, run_id, unit_set, names)
     if fmt == "csv":
         # the frame is this call's own: its clock column replaced by text in place (a copy of
@@ -270,8 +347,7 @@ def export_log(
             descr="elapsed time since the start of the run",
         )
         _las_curves(las, df, skip=("Time [UTC]", "Elapsed [s]", "Rig State Name"))
-        with path.open("w") as fh:
-            las.write(fh, version=2.0, fmt="%.6g")
+        write_las(las, path, fmt="%.6g")
     return path
 
 

@@ -1,13 +1,17 @@
 """The CSV export writes what pandas' ``to_csv`` writes, a row at a time."""
 
+import copy
 import math
+from pathlib import Path
 
+import lasio
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
-from drillsim.io.exports import export_log, log_frame, write_csv
+from drillsim.io import exports
+from drillsim.io.exports import export_log, log_frame, write_csv, write_las
 from drillsim.runner import run_scenario
 from drillsim.scenario import scenario_yaml
 from drillsim.store import RunStore
@@ -67,18 +71,119 @@ def test_no_rows_and_no_columns(tmp_path):
         assert got == _pandas(frame, tmp_path / "b.csv")
 
 
-def test_a_runs_csv_export_is_pandas_text(tmp_path):
-    # the first hour of the short well: every exported channel, NaN where a reading is not yet
+@pytest.fixture(scope="module")
+def first_hour(tmp_path_factory):
+    """The first hour of the short well with the roadmap driller, in a store of its own:
+    every exported channel, NaN where a reading is not yet."""
+    folder = tmp_path_factory.mktemp("first-hour")
     data = yaml.safe_load(scenario_yaml("short"))
     data.setdefault("simulation", {})["max_time"] = "1 h"
-    res = run_scenario(data, tmp_path, driller="roadmap")
-    store = RunStore(tmp_path)
+    res = run_scenario(data, folder, driller="roadmap")
+    return folder, res.run_id
+
+
+def test_a_runs_csv_export_is_pandas_text(tmp_path, first_hour):
+    folder, run_id = first_hour
+    store = RunStore(folder)
     try:
-        got = export_log(store, res.run_id, "csv", tmp_path / "log.csv").read_bytes()
-        frame = log_frame(store, res.run_id)
+        got = export_log(store, run_id, "csv", tmp_path / "log.csv").read_bytes()
+        frame = log_frame(store, run_id)
     finally:
         store.close()
     text = frame.copy()
     text["Time [UTC]"] = frame["Time [UTC]"].dt.strftime("%Y-%m-%dT%H:%M:%S.%f").str[:-3] + "Z"
     assert got == _pandas(text, tmp_path / "pandas.csv")
     assert len(got.decode().splitlines()) == len(frame) + 1 >= 3600  # the hour, 1 Hz
+
+
+# -- LAS: the data section a row at a time, lasio's bytes -----------------------------------
+
+
+def _lasio(las, path, fmt="%.6g"):
+    """What lasio's own writer makes of ``las`` (a copy: lasio sets STRT/STOP/STEP on it)."""
+    with open(path, "w") as fh:
+        copy.deepcopy(las).write(fh, version=2.0, fmt=fmt)
+    return Path(path).read_bytes()
+
+
+def _las_file(columns: dict, null=None):
+    las = lasio.LASFile()
+    if null is not None:
+        las.well["NULL"].value = null
+    for mnem, values in columns.items():
+        las.append_curve(mnem, np.asarray(values), unit="m", descr=mnem.lower())
+    return las
+
+
+_AWKWARD = [0.0, -0.0, math.nan, math.inf, -math.inf, 1e-300, -2.5e-7, 1.23456789e100, -999.25]
+
+
+@pytest.mark.parametrize("block_rows", [1, 4, 10_000])
+@pytest.mark.parametrize("fmt", ["%.6g", "%.3f", "%.10g", "%.4e"])
+def test_las_rows_are_lasios_own_bytes(tmp_path, rng, fmt, block_rows):
+    # awkward values in every column at shifted rows, and random ones of every magnitude
+    n = 37
+    index = np.arange(n) * 0.5 + 1200.0
+    cols = {"DEPT": index}
+    for k in range(5):
+        v = rng.normal(0.0, 10.0 ** rng.integers(-6, 9), n)
+        v[k : k + len(_AWKWARD)] = _AWKWARD
+        cols[f"C{k}"] = v
+    las = _las_file(cols)
+    want = _lasio(las, tmp_path / "lasio.las", fmt)
+    got = write_las(las, tmp_path / "ours.las", fmt=fmt, block_rows=block_rows).read_bytes()
+    assert got == want
+    # and another reader reads the values back: lasio, NaN where NaN was written
+    back = lasio.read(str(tmp_path / "ours.las"))
+    assert back.curves[0].mnemonic == "DEPT" and len(back.curves) == len(cols)
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["wrapped", "one row", "text curve", "width in the format", "null not as fmt prints it"],
+)
+def test_las_files_the_row_format_does_not_cover_are_left_to_lasio(tmp_path, case):
+    cols = {"DEPT": np.array([1.0, 2.0, 3.0]), "X": np.array([0.5, math.nan, 2.0])}
+    fmt, null = "%.6g", None
+    if case == "wrapped":  # rows longer than a wrapped file's 79 characters
+        cols.update({f"W{k}": np.array([1.0, 2.0, 3.0]) * k for k in range(9)})
+    elif case == "one row":
+        cols = {k: v[:1] for k, v in cols.items()}
+    elif case == "text curve":
+        cols["T"] = np.array(["a", "b", "c"], dtype=object)
+    elif case == "width in the format":
+        fmt = "%12.4f"
+    elif case == "null not as fmt prints it":
+        fmt = "%.1f"  # -999.25 printed as -999.2: lasio writes the null's own text
+    las = _las_file(cols, null)
+    if case == "wrapped":
+        las.version["WRAP"].value = "YES"
+    want = _lasio(las, tmp_path / "lasio.las", fmt)
+    assert write_las(las, tmp_path / "ours.las", fmt=fmt).read_bytes() == want
+
+
+@pytest.mark.parametrize("block", [0, -1, 1.5])
+def test_las_block_that_is_not_a_whole_number_of_rows_is_refused(tmp_path, block):
+    las = _las_file({"DEPT": np.array([1.0, 2.0])})
+    with pytest.raises(ValueError, match="block_rows"):
+        write_las(las, tmp_path / "x.las", block_rows=block)
+
+
+@pytest.mark.parametrize("fmt", ["las", "las-depth"])
+def test_a_runs_las_export_is_lasios_text(tmp_path, first_hour, monkeypatch, fmt):
+    folder, run_id = first_hour
+    store = RunStore(folder)
+    try:
+        got = export_log(store, run_id, fmt, tmp_path / "ours.las").read_bytes()
+
+        # the same export with lasio writing the whole file itself
+        def lasio_itself(las, path, fmt):
+            _lasio(las, path, fmt)
+            return Path(path)
+
+        monkeypatch.setattr(exports, "write_las", lasio_itself)
+        want = export_log(store, run_id, fmt, tmp_path / "lasio.las")
+    finally:
+        store.close()
+    assert got == Path(want).read_bytes()
+    assert len(got.decode().splitlines()) > (3600 if fmt == "las" else 10)
