@@ -1,4 +1,5 @@
-"""Sweeps: the spec, the plan of runs, and a sweep of 4 short runs on a Dask LocalCluster."""
+"""Sweeps: the spec, the plan of runs, and (marked slow) a sweep of 4 short runs on a Dask
+LocalCluster."""
 
 import pandas as pd
 import pytest
@@ -76,6 +77,7 @@ def test_a_failing_run_is_recorded_not_raised(tmp_path):
     assert row["run_index"] == 3 and row["error"].startswith("ScenarioError")
 
 
+@pytest.mark.slow  # a two-worker Dask cluster started and four wells drilled: 11-12 s
 def test_four_short_runs_on_a_local_cluster_and_the_report(tmp_path, short_55m):
     # the sweep's machinery is what is tested: four runs of the 55 m well (two draws at each
     # of the grid's two points), two at a time on the two workers
