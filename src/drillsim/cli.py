@@ -1199,8 +1199,6 @@ def run(
     if driller is not None and driller not in ("auto", "roadmap"):
         raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
     if warm_start is not None:
-        from drillsim.store import RunStore
-
         rs = RunStore(store)
         try:
             rs.optimiser_results(warm_start)

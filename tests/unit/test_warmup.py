@@ -23,10 +23,12 @@ TD = "drillsim.mechanics.torque_drag.td_kernel"
 EXTEND = "drillsim.engine.hole.extend_kernel"
 
 
-def _python(code: str, cache, **env) -> dict:
-    """Run ``code`` in a fresh interpreter with numba's cache in ``cache``; its last line of
-    output, read as JSON."""
-    full_env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), **env}
+def _python(code: str, cache=None, **env) -> dict:
+    """Run ``code`` in a fresh interpreter with numba's cache in ``cache`` (this machine's
+    own if None); its last line of output, read as JSON."""
+    full_env = {**os.environ, **env}
+    if cache is not None:
+        full_env["NUMBA_CACHE_DIR"] = str(cache)
     out = subprocess.run(
         [sys.executable, "-c", textwrap.dedent(code)],
         capture_output=True,
@@ -61,15 +63,7 @@ def test_the_kernels_are_those_a_run_of_the_default_well_compiles():
         )
         print(json.dumps(used))
     """
-    out = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(code)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
-    assert out.returncode == 0, out.stderr
-    used = {tuple(x) for x in json.loads(out.stdout.strip().splitlines()[-1])}
+    used = {tuple(x) for x in _python(code)}
     assert used == {(name, repr(sig)) for name, sig in kernel_signatures()}
 
 

@@ -146,6 +146,14 @@ def _cells(values, how: str, a: int, b: int, float_format: str) -> list:
     return part.tolist()
 
 
+def _check_block_rows(block_rows) -> None:
+    """The rows a writer formats at a time: a whole number, 1 or more."""
+    if not (isinstance(block_rows, int) and block_rows >= 1):
+        raise ValueError(
+            f"block_rows must be a whole number of rows, 1 or more; got {block_rows!r}"
+        )
+
+
 def write_csv(
     frame: pd.DataFrame, path, float_format: str = "%.6g", block_rows: int = 20_000
 ) -> Path:
@@ -170,10 +178,7 @@ def write_csv(
         values as Python objects are never all in memory at once.
     """
     path = Path(path)
-    if not (isinstance(block_rows, int) and block_rows >= 1):
-        raise ValueError(
-            f"block_rows must be a whole number of rows, 1 or more; got {block_rows!r}"
-        )
+    _check_block_rows(block_rows)
     # each column's format, and its values with how they become cells (_cells): the rows
     # are made a block at a time, so that a whole log's text and its values as Python
     # objects are never in memory at once (the default well's log: 270 MB more at the peak)
@@ -244,10 +249,7 @@ def write_las(las, path, fmt: str = "%.6g", block_rows: int = 20_000) -> Path:
     import io
 
     path = Path(path)
-    if not (isinstance(block_rows, int) and block_rows >= 1):
-        raise ValueError(
-            f"block_rows must be a whole number of rows, 1 or more; got {block_rows!r}"
-        )
+    _check_block_rows(block_rows)
     curves = list(las.curves)
     nrows = len(curves[0].data) if curves else 0
     null = las.well["NULL"].value if "NULL" in las.well else None

@@ -24,6 +24,7 @@ from drillsim.mechanics.torque_drag import (
     TorqueDragResult,
     _course_inputs,
     td_kernel,
+    td_surface_kernel,
     torque_drag,
 )
 from drillsim.trajectory.survey import Survey, minimum_curvature
@@ -147,7 +148,8 @@ class FrictionTrials:
 
     The stations, weights and radii are checked and the course geometry computed once, as
     :func:`~drillsim.mechanics.torque_drag.torque_drag` checks and computes them; each trial
-    checks its friction factors and runs the soft-string kernel alone. The numbers are those
+    checks its friction factors and runs the soft-string kernel to the surface alone
+    (``td_surface_kernel``, the simulator's per-step path). The numbers are those
     of ``StringModel.loads(bit_depth, mode, wob, tob, friction=...)`` to the last bit
     (tested): the same kernel on the same arrays (Johancsik et al., 1984, as
     :func:`~drillsim.mechanics.torque_drag.torque_drag`).
@@ -192,7 +194,8 @@ class FrictionTrials:
         md, aa, ag, gg, cos_m, w, _, r, corr = self._courses
         mu = per_course("friction", friction, md.size - 1, lo=0.0, hi=1.0)
         sign, rotating = self._mode
-        tension, torque, _ = td_kernel(
+        # the surface values alone: td_kernel's recursion without the along-string arrays
+        hookload, torque = td_surface_kernel(
             md,
             aa,
             ag,
@@ -207,7 +210,7 @@ class FrictionTrials:
             -as_scalar("wob", wob, unit="N"),
             as_scalar("tob", tob, unit="N.m"),
         )
-        return float(tension[0]), float(torque[0])
+        return float(hookload), float(torque)
 
 
 class StringModel:
