@@ -195,8 +195,8 @@ def warm_up(kernels=None, *, helper: bool = True) -> WarmupReport:
     kernels : sequence of str, optional
         Only these of :data:`KERNELS` (all if None).
     helper : bool
-        Take the kernels from the back in a helper process (unless ``DRILLSIM_WARMUP=0``);
-        False compiles them all here.
+        Share the kernels with a helper process, each taking the longest one not yet claimed
+        (unless ``DRILLSIM_WARMUP=0``); False compiles them all here.
 
     Returns
     -------

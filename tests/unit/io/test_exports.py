@@ -1,4 +1,5 @@
-"""The CSV export writes what pandas' ``to_csv`` writes, a row at a time."""
+"""The CSV export writes what pandas' ``to_csv`` writes, and the LAS export what lasio's
+writer writes, a block of rows at a time."""
 
 import copy
 import math
@@ -133,7 +134,7 @@ def test_las_rows_are_lasios_own_bytes(tmp_path, rng, fmt, block_rows):
     want = _lasio(las, tmp_path / "lasio.las", fmt)
     got = write_las(las, tmp_path / "ours.las", fmt=fmt, block_rows=block_rows).read_bytes()
     assert got == want
-    # and another reader reads the values back: lasio, NaN where NaN was written
+    # and lasio reads the file back, every curve
     back = lasio.read(str(tmp_path / "ours.las"))
     assert back.curves[0].mnemonic == "DEPT" and len(back.curves) == len(cols)
 
