@@ -53,10 +53,12 @@ def test_the_kernels_are_those_a_run_of_the_default_well_compiles():
             r = make_runner("default", d, driller="auto")
             for _ in range(600):
                 r.step()
+        # sys.modules may hold objects that are not modules and have no __name__ (Cython's
+        # shadow of cython.parallel, once anything imports cython): only drillsim's are read
         used = sorted(
             [f"{m.__name__}.{k}", repr(s)]
             for m in list(sys.modules.values())
-            if m is not None and m.__name__.startswith("drillsim.")
+            if getattr(m, "__name__", "").startswith("drillsim.")
             for k, v in list(vars(m).items())
             if isinstance(v, CPUDispatcher) and v.py_func.__module__ == m.__name__
             for s in v.signatures
