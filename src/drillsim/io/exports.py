@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 import re
 from datetime import datetime
@@ -246,8 +247,6 @@ def write_las(las, path, fmt: str = "%.6g", block_rows: int = 20_000) -> Path:
     block_rows : int
         Rows formatted and written at a time (at least 1).
     """
-    import io
-
     path = Path(path)
     _check_block_rows(block_rows)
     curves = list(las.curves)
