@@ -988,9 +988,17 @@ def convert(
     gradients and densities into each other ("0.5 psi/ft" to sg)."""
     try:
         out = units.convert_quantity(quantity, to)
+        assumed = units.assumed_unit(quantity, to)
     except units.UnitError as exc:
         _exit_with(exc)
-    console.print(f"{quantity} = {out:.6g} {to}")
+    if assumed is None:
+        console.print(f"{quantity} = {out:.6g} {to}")
+    else:
+        # a number without its unit is read as a scenario file reads it: say in which unit
+        console.print(
+            f"{quantity} {assumed} = {out:.6g} {to}  (no unit given: read in {assumed}, "
+            "as a scenario file reads a bare number)"
+        )
 
 
 scenario_app = typer.Typer(

@@ -35,6 +35,7 @@ __all__ = [
     "KINDS",
     "SYSTEMS",
     "UnitError",
+    "assumed_unit",
     "convert",
     "convert_quantity",
     "from_si",
@@ -541,11 +542,7 @@ def convert_quantity(text: str, to_unit: str) -> float:
     >>> round(convert_quantity("0.5 psi/ft", "sg"), 4)
     1.1533
     """
-    dst = _unit(to_unit)
-    kind = next(
-        (k for k, u in KINDS.items() if u and _unit(u).dimensionality == dst.dimensionality),
-        None,
-    )
+    dst, kind = _target_kind(to_unit)
     if kind is None and dst.dimensionality == _unit("Pa/m").dimensionality:
         # a gradient from a density (mud weight, EMW)
         rho = parse_quantity(text, "density")
@@ -563,6 +560,62 @@ def convert_quantity(text: str, to_unit: str) -> float:
             raise UnitError(f"cannot read {text!r} as a number followed by a unit")
         return float(convert(float(match.group(1)), match.group(2), to_unit))
     return float(from_si(parse_quantity(text, kind), kind, to_unit))
+
+
+def _target_kind(to_unit: str):
+    """The unit ``to_unit`` and the first kind of :data:`KINDS` of its dimension (None if
+    none): the kind :func:`convert_quantity` reads its quantity as."""
+    dst = _unit(to_unit)
+    if dst.dimensionality == registry.dimensionless.dimensionality:
+        # degrees and percent are both pure numbers to pint: an angle only if it is one
+        angle = "radian" in str((1 * dst).to_base_units().units)
+        return dst, "angle" if angle else "dimensionless"
+    kind = next(
+        (k for k, u in KINDS.items() if u and _unit(u).dimensionality == dst.dimensionality),
+        None,
+    )
+    return dst, kind
+
+
+def assumed_unit(text: str, to_unit: str) -> str | None:
+    """The unit :func:`convert_quantity` reads ``text`` in when it is written without one.
+
+    A bare number (``"12"``, ``"8 1/2"``) is read as a scenario file reads it: in drillsim's
+    internal unit of the kind ``to_unit`` measures (a density for a pressure gradient).
+
+    Parameters
+    ----------
+    text : str
+        The quantity as written.
+    to_unit : str
+        The unit it is converted to.
+
+    Returns
+    -------
+    str or None
+        That internal unit, or None when ``text`` carries its own unit (or the target is a
+        pure number such as ``percent``, which a bare number is read as).
+
+    Examples
+    --------
+    >>> assumed_unit("12", "psi")
+    'Pa'
+    >>> assumed_unit("12 bar", "psi") is None
+    True
+    """
+    s = str(text)
+    frac = _MIXED_FRACTION.match(s)
+    if frac is not None:
+        if frac.group(4):
+            return None
+    else:
+        match = _NUMBER_UNIT.match(s)
+        if match is None or match.group(2):
+            return None
+    dst, kind = _target_kind(to_unit)
+    if kind is None and dst.dimensionality == _unit("Pa/m").dimensionality:
+        return KINDS["density"]
+    return (KINDS[kind] or None) if kind is not None else None
 
 
 def _gradient(text: str) -> float | None:

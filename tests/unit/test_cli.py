@@ -89,6 +89,17 @@ def test_convert_command():
     assert runner.invoke(app, ["convert", "10 ppg", "m"]).exit_code == 2
 
 
+def test_convert_says_which_unit_a_bare_number_was_read_in():
+    # "12" to psi is 12 Pa, as a scenario file reads a bare number: printed as "12 = 0.00174
+    # psi" it read like a wrong conversion (12 Pa x 1 psi / 6894.757 Pa)
+    res = runner.invoke(app, ["convert", "12", "psi"])
+    assert res.exit_code == 0
+    assert "12 Pa = 0.00174045 psi" in res.output and "no unit given" in res.output
+    res = runner.invoke(app, ["convert", "12 bar", "psi"])
+    assert res.exit_code == 0
+    assert "12 bar = 174.045 psi" in res.output and "no unit given" not in res.output
+
+
 def test_convert_takes_a_negative_quantity_without_a_double_dash():
     # "-40 degF" was read as an option "-4"; the two scales cross at -40 (by definition of
     # both: C = (F - 32) 5/9), and an inch is 25.4 mm exactly

@@ -204,3 +204,31 @@ def test_the_registry_is_the_same_with_its_cache_or_without(tmp_path, cache):
         assert [float(x) for x in out] == pytest.approx(expected, rel=1e-12)
     if cache == "writable":
         assert any((folder / "pint").iterdir())  # the cache was used
+
+
+@pytest.mark.parametrize(
+    ("text", "to", "unit"),
+    [
+        ("12", "psi", "Pa"),  # a bare number is read in drillsim's unit of the target's kind
+        ("8 1/2", "mm", "m"),  # a bare fraction too
+        ("12", "psi/ft", "kg/m**3"),  # a gradient is converted from a density
+        ("12", "rad", "deg"),  # survey angles are degrees inside drillsim
+        ("12 bar", "psi", None),  # a quantity with its unit is read in that unit
+        ("8 1/2 in", "mm", None),
+        ("0.5", "percent", None),  # a pure number needs no unit
+    ],
+)
+def test_the_unit_a_bare_number_is_read_in(text, to, unit):
+    assert units.assumed_unit(text, to) == unit
+
+
+def test_a_bare_number_to_percent_is_a_pure_number_not_degrees():
+    # pint holds degrees and percent both dimensionless, and the first kind of that
+    # dimension was the angle: "0.5" to percent came out as 0.5 deg = 0.873 percent. A
+    # fraction of one is 50 percent by the definition of percent (1 % = 0.01)
+    assert units.convert_quantity("0.5", "percent") == pytest.approx(50.0, rel=1e-12)
+    # an angle written as one still converts as an angle: 90 deg = pi/2 rad = 157.08 %
+    assert units.convert_quantity("90 deg", "percent") == pytest.approx(
+        math.pi / 2 * 100.0, rel=1e-12
+    )
+    assert units.convert_quantity("12", "rad") == pytest.approx(math.radians(12.0), rel=1e-12)
