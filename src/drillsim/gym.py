@@ -34,6 +34,8 @@ Action (``Box(-1, 1)``): ``a[0]`` maps the roadmap window's WOB at the hole dept
 ``wob = wob_lo + (a + 1) / 2 (wob_hi - wob_lo)`` (``wob_min``/``wob_max``, the buckling WOB of
 the planned hole capping the top); ``a[1]`` the RPM the same way over ``rpm_min``/``rpm_max``;
 with ``control_flow`` ``a[2]`` the flow over 60-100 % of the roadmap's, capped at the pumps.
+A value outside [-1, 1] is clipped to it (a policy's exploration noise can step over the box);
+a NaN, an infinity, a wrong length or something that is not a number is refused.
 
 Reward: ``rop_weight ROP / ROP_ref`` (``ROP_ref`` 30 m/h) or, with ``objective="rop_mse"``, the
 ROP over the MSE relative to the episode's first reading, less ``sss_weight`` times the mean
@@ -237,12 +239,15 @@ class DrillingEnv(gymnasium.Env):
 
     def action_to_setpoints(self, action) -> tuple[float, float, float | None]:
         """The WOB [N], RPM [rev/min] and flow [m^3/s] (None: the roadmap's) an action means now."""
-        a = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
-        if a.size != self.action_space.shape[0] or not np.all(np.isfinite(a)):
-            raise ValueError(
-                f"action must be {self.action_space.shape[0]} finite numbers in [-1, 1], "
-                f"got {action!r}"
-            )
+        n = self.action_space.shape[0]
+        why = f"action must be {n} finite numbers (outside [-1, 1] clipped to it), got {action!r}"
+        try:
+            a = np.asarray(action, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise ValueError(why) from None
+        if a.size != n or not np.all(np.isfinite(a)):
+            raise ValueError(why)
+        a = np.clip(a, -1.0, 1.0)
         wob_lo, wob_hi, rpm_lo, rpm_hi, q = self._window(self._m.hole_depth)
         wob = wob_lo + 0.5 * (a[0] + 1.0) * (wob_hi - wob_lo)
         rpm = rpm_lo + 0.5 * (a[1] + 1.0) * (rpm_hi - rpm_lo)

@@ -58,6 +58,22 @@ def test_actions_map_onto_the_roadmap_window_and_reward_terms_are_reported():
         env.step([np.nan, 0.0])
 
 
+@pytest.mark.parametrize("bad", ["x", [None, 0.0], [0.0, "fast"], [np.inf, 0.0], [0.0] * 3])
+def test_an_action_that_is_not_two_finite_numbers_is_refused_by_name(bad):
+    # numpy's own "could not convert string to float" named neither the action nor its shape
+    env = DrillingEnv("short")
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match=r"action must be 2 finite numbers"):
+        env.action_to_setpoints(bad)
+
+
+def test_an_action_outside_the_box_is_clipped_to_its_edge():
+    # a Gaussian policy's sample steps over [-1, 1]: the edge of the window, as documented
+    env = DrillingEnv("short")
+    env.reset(seed=1)
+    assert env.action_to_setpoints([5.0, -3.0]) == env.action_to_setpoints([1.0, -1.0])
+
+
 def test_randomisation_draws_from_the_episode_seed():
     env = DrillingEnv("short", randomize={"ucs_scale": (0.8, 1.2), "friction": (0.2, 0.4)})
     _, i1 = env.reset(seed=3)
