@@ -183,3 +183,26 @@ def test_direction_functions_refuse_what_would_make_them_nan():
     assert direction_angles([0.0, 1.0, 0.0]) == pytest.approx((90.0, 90.0), abs=1e-12)
     # the dogleg between two directions 90 deg apart in azimuth, both horizontal, is 90 deg
     assert float(dogleg(90.0, 0.0, 90.0, 90.0)) == pytest.approx(90.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("md", "inc", "says"),
+    [
+        (
+            [0.0, 100.0, 50.0],
+            [0.0, 10.0, 20.0],
+            "element 2 (50.0) does not exceed element 1 (100.0)",
+        ),
+        ([0.0, 100.0, 200.0], [0.0, math.nan, 20.0], "inc must be finite; element 1 is nan"),
+        (
+            [0.0, 100.0, 200.0],
+            [0.0, 200.0, 20.0],
+            "inc must be in [0, 180] deg; element 1 is 200.0",
+        ),
+    ],
+)
+def test_a_bad_station_is_named_with_its_value_as_a_number(md, inc, says):
+    # the value as the user wrote it, not numpy 2's repr of a scalar ("np.float64(50.0)")
+    with pytest.raises(ValueError) as err:
+        minimum_curvature(np.array(md), np.array(inc), np.zeros(3))
+    assert says in str(err.value) and "np." not in str(err.value)
