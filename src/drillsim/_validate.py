@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-__all__ = ["as_array", "as_scalar", "per_course", "require_increasing", "scalar_or_array"]
+__all__ = ["as_array", "as_scalar", "per_course", "require_increasing", "scalar_or_array", "shown"]
 
 
 def _describe(values: np.ndarray) -> str:
@@ -61,7 +61,7 @@ def as_array(
     bad = ~np.isfinite(arr)
     if bad.any():
         i = int(np.flatnonzero(bad.reshape(-1))[0])
-        raise ValueError(f"{name} must be finite; element {i} is {_shown(arr.reshape(-1)[i])}")
+        raise ValueError(f"{name} must be finite; element {i} is {shown(arr.reshape(-1)[i])}")
     u = f" {unit}" if unit else ""
     if lo is not None:
         below = arr <= lo if lo_open else arr < lo
@@ -69,9 +69,9 @@ def as_array(
             i = int(np.flatnonzero(below.reshape(-1))[0])
             rng = _range(lo, hi, lo_open, hi_open)
             raise ValueError(
-                f"{name} must be in {rng}{u}; element {i} is {_shown(arr.reshape(-1)[i])}"
+                f"{name} must be in {rng}{u}; element {i} is {shown(arr.reshape(-1)[i])}"
                 if arr.size > 1
-                else f"{name} must be in {rng}{u}, got {_shown(arr.reshape(-1)[0])}"
+                else f"{name} must be in {rng}{u}, got {shown(arr.reshape(-1)[0])}"
             )
     if hi is not None:
         above = arr >= hi if hi_open else arr > hi
@@ -79,14 +79,14 @@ def as_array(
             i = int(np.flatnonzero(above.reshape(-1))[0])
             rng = _range(lo, hi, lo_open, hi_open)
             raise ValueError(
-                f"{name} must be in {rng}{u}; element {i} is {_shown(arr.reshape(-1)[i])}"
+                f"{name} must be in {rng}{u}; element {i} is {shown(arr.reshape(-1)[i])}"
                 if arr.size > 1
-                else f"{name} must be in {rng}{u}, got {_shown(arr.reshape(-1)[0])}"
+                else f"{name} must be in {rng}{u}, got {shown(arr.reshape(-1)[0])}"
             )
     return arr
 
 
-def _shown(value) -> str:
+def shown(value) -> str:
     """A value as a message shows it: a numpy scalar as the Python number it holds (``50.0``,
     ``nan``), not numpy 2's ``np.float64(50.0)``."""
     return repr(value.item() if isinstance(value, np.generic) else value)
@@ -150,8 +150,8 @@ def require_increasing(name: str, values: np.ndarray, *, strict: bool = True) ->
         i = int(np.flatnonzero(bad)[0])
         word = "strictly increasing" if strict else "non-decreasing"
         raise ValueError(
-            f"{name} must be {word}; element {i + 1} ({_shown(values[i + 1])}) does not exceed "
-            f"element {i} ({_shown(values[i])})"
+            f"{name} must be {word}; element {i + 1} ({shown(values[i + 1])}) does not exceed "
+            f"element {i} ({shown(values[i])})"
         )
 
 

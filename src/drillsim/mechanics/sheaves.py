@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drillsim._validate import as_array, as_scalar
+from drillsim._validate import as_array, as_scalar, shown
 
 __all__ = [
     "deadline_hookload",
@@ -45,7 +45,7 @@ def line_sums(n_lines: int, efficiency: float, direction: str) -> tuple[float, f
     if direction not in _DIRECTIONS:
         raise ValueError(f"direction must be one of {', '.join(_DIRECTIONS)}; got {direction!r}")
     if not isinstance(n_lines, (int, np.integer)) or n_lines < 2:
-        raise ValueError(f"n_lines must be an integer >= 2, got {n_lines!r}")
+        raise ValueError(f"n_lines must be an integer >= 2, got {shown(n_lines)}")
     e = as_scalar("sheave_efficiency", efficiency, lo=0.5, hi=1.0)
     if direction == "static" or e == 1.0:
         return float(n_lines), 1.0

@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from drillsim.mechanics import (
@@ -50,3 +51,13 @@ def test_bad_input(kwargs, message):
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         deadline_hookload(**args)
+
+
+@pytest.mark.parametrize(
+    ("n_lines", "shown"), [(np.float64(8.0), "8.0"), (1, "1"), ("ten", "'ten'")]
+)
+def test_a_line_count_that_is_not_an_integer_of_two_or_more_is_named_as_written(n_lines, shown):
+    # a count read from a float column is refused, and said as the number it is, not as
+    # numpy 2's repr of the scalar ("np.float64(8.0)")
+    with pytest.raises(ValueError, match=rf"n_lines must be an integer >= 2, got {shown}$"):
+        hoisting_efficiency(n_lines)
