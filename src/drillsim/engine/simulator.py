@@ -463,9 +463,16 @@ class Simulator:
         soft : bool
             The top drive runs soft torque (a compliant drive under
             :class:`~drillsim.dynamics.SoftTorque`) instead of holding its speed.
+
+        Raises
+        ------
+        ValueError
+            A WOB outside [0, 5e6] N or a speed outside [0, 1000] rev/min (or not a number).
         """
+        w = as_scalar("wob", wob, lo=0.0, hi=5e6, unit="N")
+        n = as_scalar("rpm", rpm, lo=0.0, hi=1000.0, unit="rev/min")
         self._refresh()
-        return self._severity(wob, rpm, soft)
+        return self._severity(w, n, soft)
 
     def _severity(self, wob, rpm, soft=False):
         """Stick-slip severity at this depth, formation, WOB and RPM (cached on a grid)."""

@@ -188,6 +188,19 @@ def test_soft_torque_setpoint_lowers_the_severity():
     assert soft < 0.2
 
 
+@pytest.mark.parametrize(
+    ("wob", "rpm", "says"),
+    [(-5.0, 120.0, "wob must be in"), (80e3, math.nan, "rpm must be finite"), (80e3, -1.0, "rpm")],
+)
+def test_the_severity_of_a_point_refuses_a_wob_or_speed_out_of_range(wob, rpm, says):
+    # a negative WOB gave a severity of 0 as if it were a real point, and a NaN speed
+    # numpy's "cannot convert float NaN to integer"
+    sim = Simulator("short")
+    sim.reset()
+    with pytest.raises(ValueError, match=says):
+        sim.stick_slip_severity(wob, rpm)
+
+
 def test_deadline_reads_low_picking_up_and_high_lowering():
     # a deadline load cell calibrated at rest reads low while the block is hoisted and high
     # while it is lowered (sheave friction; Bourgoyne et al. 1986, 1.3). The rig crew's pick-up
