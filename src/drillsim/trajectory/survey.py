@@ -160,7 +160,15 @@ def minimum_curvature_reference(md, inc, azi):
     -------
     dtvd, dnorth, deast, beta : numpy.ndarray
         Course increments of TVD, north and east [m], and the dogleg [rad], one per course.
+
+    Raises
+    ------
+    ValueError
+        As :func:`minimum_curvature`: stations of unequal length, a depth that does not
+        increase, an inclination outside [0, 180] deg, a value that is not finite.
     """
+    md, inc, _ = _check_stations(md, inc, azi)
+    azi = np.asarray(azi, dtype=float).reshape(-1)  # as given: the tangent takes any azimuth
     t = tangent(inc, azi)
     t1, t2 = t[:-1], t[1:]
     beta = 2.0 * np.arctan2(np.linalg.norm(t2 - t1, axis=1), np.linalg.norm(t2 + t1, axis=1))

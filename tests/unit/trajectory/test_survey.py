@@ -206,3 +206,13 @@ def test_a_bad_station_is_named_with_its_value_as_a_number(md, inc, says):
     with pytest.raises(ValueError) as err:
         minimum_curvature(np.array(md), np.array(inc), np.zeros(3))
     assert says in str(err.value) and "np." not in str(err.value)
+
+
+def test_the_reference_refuses_the_stations_minimum_curvature_refuses():
+    # the plain reference took a depth going back (a negative course) without a word
+    with pytest.raises(ValueError, match="md must be strictly increasing"):
+        minimum_curvature_reference([0.0, 100.0, 50.0], [0.0, 10.0, 5.0], [0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="same length"):
+        minimum_curvature_reference([0.0, 100.0], [0.0, 10.0], [0.0, 0.0, 0.0])
+    # one station has no course: nothing to add, rather than numpy's axis error
+    assert all(x.size == 0 for x in minimum_curvature_reference(1.0, 1.0, 1.0))
