@@ -195,3 +195,19 @@ def test_calibrate_needs_a_moving_mode():
     with pytest.raises(ValueError, match="pickup"):
         model.calibrate_friction([500.0], [1e5], "rotating")
     assert math.isfinite(model.loads(500.0, "rotating").hookload)
+
+
+@pytest.mark.parametrize(
+    ("depth", "step", "says"),
+    [
+        (-1.0, 30.0, "depth must be in"),
+        (0.0, 30.0, "depth"),
+        (np.nan, 30.0, "depth"),
+        (100.0, 0.0, "step"),
+    ],
+)
+def test_a_vertical_survey_to_no_depth_or_at_no_step_is_refused(depth, step, says):
+    # -1 m gave a one-station "well" at -1 m, a NaN numpy's arange error, a zero step its
+    # division by zero
+    with pytest.raises(ValueError, match=says):
+        vertical_survey(depth, step)
