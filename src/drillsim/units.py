@@ -7,7 +7,8 @@ Quantities written by people -- ``"12.25 in"``, ``"10.5 ppg"``, ``"650 gpm"``,
 (scenario files, CLI, readers, writers, display).
 
 The conversions are those of pint's registry (NIST SP 811 definitions); this module adds the
-drilling units pint lacks (``ppg``, ``sg``, ``gpm``, ``bpm``, ``deg/30m`` and ``deg/100ft``),
+drilling units pint lacks (``ppg``, ``sg``, ``gpm``, ``bpm``, ``deg/30m`` and ``deg/100ft``)
+and the oilfield's shorthands (``ppf``, ``fph``, ``pcf``, ``8.5"``),
 accepts the drilling habit of writing products with a dot (``kft.lbf``, ``N.m``), and checks
 that a quantity has the dimension its use calls for.
 
@@ -223,6 +224,12 @@ _ALIASES = {
     "m/hr": "m/h",
     "ft/hr": "ft/h",
     "lpm": "L/min",
+    # the oilfield's shorthands: pipe weight in pounds per foot ("5 in 19.5 ppf"), ROP in
+    # feet per hour, density in pounds per cubic foot, and the inch mark of tubular sizes
+    "ppf": "lb/ft",
+    "fph": "ft/h",
+    "pcf": "lb/ft**3",
+    '"': "inch",
 }
 
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.

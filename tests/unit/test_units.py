@@ -58,6 +58,13 @@ from drillsim import units
         ("12 lb/100 ft\u00b2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 lb/100 sq ft", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 t", "force", 12e3 * 9.80665),
+        # the oilfield's shorthands: pipe weight (a pound-mass per foot, weighed under g),
+        # ROP, density, and the inch mark
+        ("19.5 ppf", "linear_weight", 19.5 * 0.45359237 * 9.80665 / 0.3048),
+        ("50 fph", "rop", 50 * 0.3048 / 3600.0),
+        ("75 pcf", "density", 75 * 0.45359237 / 0.3048**3),
+        ('8.5"', "diameter", 8.5 * 0.0254),
+        ("19.5 PPF", "linear_weight", 19.5 * 0.45359237 * 9.80665 / 0.3048),
         ("29.8 kg/m", "linear_weight", 29.8 * 9.80665),
     ],
 )
