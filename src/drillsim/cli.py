@@ -109,7 +109,8 @@ def analyse(
     sysu = unit_system
     console.rule(f"[bold]drillsim -- well '{escape(w.name)}'")
     console.print(
-        f"{len(w.plan.targets)} targets, DLS limit {w.dls_max:g} deg/30 m, TD "
+        f"{len(w.plan.targets)} targets, DLS limit {_fmt(w.dls_max, 'dls', sysu, 2)} "
+        f"{_u('dls', sysu)}, TD "
         f"{_fmt(w.plan.total_depth, 'length', sysu)} {_u('length', sysu)} MD, "
         f"mud {_fmt(w.mud_density, 'density', sysu, 2)} {_u('density', sysu)}"
     )
@@ -119,7 +120,7 @@ def analyse(
         "section",
         f"MD from ({_u('length', sysu)})",
         f"MD to ({_u('length', sysu)})",
-        "DLS (deg/30 m)",
+        f"DLS ({_u('dls', sysu)})",
         "toolface (deg)",
         "target",
     ):
@@ -129,14 +130,17 @@ def analyse(
             sec.kind,
             _fmt(sec.md_start, "length", sysu),
             _fmt(sec.md_end, "length", sysu),
-            f"{sec.dls:.2f}",
+            _fmt(sec.dls, "dls", sysu, 2),
             f"{sec.toolface:.0f}" if sec.kind == "arc" else "",
             w.plan.targets[sec.target].name,
         )
     _show(plan)
 
-    pts = s.interpolate(np.append(np.arange(0.0, s.md[-1], 300.0), s.md[-1]))
-    _show(_survey_table("Survey (every 300 m)", pts, sysu))
+    # every 300 m, or every 1,000 ft in field units: round numbers in the units shown
+    step = 1000.0 * 0.3048 if units.unit_for("length", sysu) == "ft" else 300.0
+    pts = s.interpolate(np.append(np.arange(0.0, s.md[-1], step), s.md[-1]))
+    every = f"{_fmt(step, 'length', sysu, 0)} {_u('length', sysu)}"
+    _show(_survey_table(f"Survey (every {every})", pts, sysu))
 
     model = StringModel(s, w.string, w.wellbore, w.mud_density)
     td = w.plan.total_depth

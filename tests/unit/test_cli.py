@@ -19,6 +19,17 @@ def test_analyse_field_units():
     assert "klbf" in res.output and "ft" in res.output
 
 
+def test_analyse_in_field_units_gives_every_dls_and_interval_in_field_units():
+    # the DLS limit and the plan's sections said deg/30 m, and the survey "every 300 m", under
+    # columns in feet and deg/100ft. The short well's 2 deg/30 m is 2.03 deg/100ft (30 m is
+    # 98.43 ft); its survey is sampled at round 1,000 ft
+    res = runner.invoke(app, ["analyse", "short", "--units", "field"], terminal_width=200)
+    assert res.exit_code == 0, res.output
+    assert "deg/30" not in res.output and " m)" not in res.output
+    assert "DLS limit 2.03 deg/100ft" in res.output
+    assert "Survey (every 1,000 ft)" in res.output and "3,000.0" in res.output
+
+
 def test_analyse_rejects_bad_unit_system_and_well():
     assert runner.invoke(app, ["analyse", "--units", "cubits"]).exit_code != 0
     res = runner.invoke(app, ["analyse", "nowhere"])

@@ -431,7 +431,9 @@ class Survey:
         Returns
         -------
         Survey
-            The interpolated stations, ``dls`` being that of the course each lies on.
+            The interpolated stations, ``dls`` being that of the course each lies on; a
+            depth on a station keeps that station's own (the course that ends there, 0 at
+            the first), so that the survey interpolated at its own stations is itself.
         """
         q = as_array("md", md, lo=float(self.md[0]), hi=float(self.md[-1]), unit="m")
         k = np.clip(np.searchsorted(self.md, q, side="right") - 1, 0, len(self) - 2)
@@ -457,6 +459,10 @@ class Survey:
         # A vertical tangent has no azimuth: keep the station's own.
         vertical = np.hypot(tq[:, 0], tq[:, 1]) < 1e-12
         azi = np.where(vertical, self.azi[k], azi)
+        dls = self.dls[k + 1].copy()
+        j = np.minimum(np.searchsorted(self.md, q, side="left"), len(self) - 1)
+        on = self.md[j] == q
+        dls[on] = self.dls[j[on]]
         return Survey(
             md=q,
             inc=inc,
@@ -464,7 +470,7 @@ class Survey:
             tvd=self.tvd[k] + half * s[:, 2],
             north=self.north[k] + half * s[:, 0],
             east=self.east[k] + half * s[:, 1],
-            dls=self.dls[k + 1].copy(),
+            dls=dls,
             name=self.name,
         )
 

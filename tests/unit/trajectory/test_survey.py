@@ -216,3 +216,17 @@ def test_the_reference_refuses_the_stations_minimum_curvature_refuses():
         minimum_curvature_reference([0.0, 100.0], [0.0, 10.0], [0.0, 0.0, 0.0])
     # one station has no course: nothing to add, rather than numpy's axis error
     assert all(x.size == 0 for x in minimum_curvature_reference(1.0, 1.0, 1.0))
+
+
+def test_a_survey_interpolated_at_its_own_stations_keeps_their_dls():
+    # a station's DLS is that of the course ending at it (0 at the first); interpolated
+    # there it took the next course's, so the KOP of a build showed the build's DLS and the
+    # end of the build none. The positions and angles were right all along
+    s = minimum_curvature(
+        [0.0, 100.0, 200.0, 300.0, 400.0], [0.0, 0.0, 10.0, 20.0, 20.0], [0.0] * 5
+    )
+    np.testing.assert_array_equal(s.interpolate(s.md).dls, s.dls)
+    # between stations: the course the depth lies on (10 deg in 100 m is 3 deg/30 m)
+    np.testing.assert_allclose(
+        s.interpolate([150.0, 250.0, 350.0]).dls, [3.0, 3.0, 0.0], rtol=1e-12
+    )
