@@ -764,7 +764,9 @@ def drill_off_command(
                     _si_to(fw, "force", sysu), ls=":", color=axes[1][j].lines[-1].get_color()
                 )
         t.add_row(*row)
-        axes[0][j].set_title(f"{name}, {md:,.0f} m MD", fontsize=10)
+        axes[0][j].set_title(
+            f"{name}, {_fmt(md, 'length', sysu, 0)} {_u('length', sysu)} MD", fontsize=10
+        )
         axes[0][j].set_ylabel(f"ROP ({_u('rop', sysu)})")
         axes[1][j].set_ylabel(f"MSE ({_u('stress', sysu)})")
         axes[1][j].set_xlabel(f"WOB ({_u('force', sysu)})")

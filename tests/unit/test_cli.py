@@ -331,3 +331,24 @@ def test_tables_show_every_number_whole_in_80_columns(args):
     # the string loads table still has its nine columns' headers and a row per station
     if args[0] == "loads":
         assert "helical" in res.output and res.output.count(" ok ") >= 10
+
+
+def test_drill_off_in_field_units_titles_its_panels_in_feet(tmp_path, monkeypatch):
+    # each formation's panel said "... m MD" whatever --units asked for
+    from matplotlib.axes import Axes
+
+    titles = []
+    set_title = Axes.set_title
+
+    def recorded(self, label, *args, **kwargs):
+        titles.append(label)
+        return set_title(self, label, *args, **kwargs)
+
+    monkeypatch.setattr(Axes, "set_title", recorded)
+    out = tmp_path / "d.png"
+    args = ["drill-off", "short", "--steps", "3", "--flow", "2000 L/min", "--units", "field"]
+    res = runner.invoke(app, [*args, "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    panels = [t for t in titles if t.endswith(" MD")]
+    assert len(panels) == 2  # the short well's shale and sand
+    assert all(t.endswith(" ft MD") for t in panels), panels
