@@ -1,3 +1,5 @@
+import numpy as np
+import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
@@ -345,6 +347,16 @@ def test_drill_off_in_field_units_titles_its_panels_in_feet(tmp_path, monkeypatc
         return set_title(self, label, *args, **kwargs)
 
     monkeypatch.setattr(Axes, "set_title", recorded)
+
+    # the tests themselves are drillsim.analysis's (tests/validation/test_drill_off.py): here
+    # a drill-off's table as it gives one, linear ROP and an MSE that rises past its floor
+    def table(scenario, md, rpm, wobs, flow_rate, well=None):
+        wobs = np.asarray(wobs, dtype=float)
+        return pd.DataFrame(
+            {"wob [N]": wobs, "rop [m/s]": wobs * 1e-8, "mse [Pa]": 1e8 + wobs * (wobs > wobs[1])}
+        )
+
+    monkeypatch.setattr("drillsim.analysis.drill_off", table)
     out = tmp_path / "d.png"
     args = ["drill-off", "short", "--steps", "3", "--flow", "2000 L/min", "--units", "field"]
     res = runner.invoke(app, [*args, "-o", str(out)])
