@@ -100,8 +100,10 @@ _LONG_UNIT_MODULES = (
 def pytest_collection_modifyitems(session, config, items):
     """The validation modules (whole runs of a well) and the long unit modules before the
     other unit modules, each module's tests in their own order: the processes that share the
-    tests out by module (pytest-xdist's ``--dist loadfile``) then start on the long ones and
-    finish together on the short ones."""
+    tests out by module (pytest-xdist's ``--dist loadfile``, in this order with
+    ``--no-loadscope-reorder``; by default xdist would hand out the modules with the most
+    tests first, whatever their length) then start on the long ones and finish together on
+    the short ones."""
 
     def rank(item):
         path = item.nodeid.split("::")[0]
