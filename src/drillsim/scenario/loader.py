@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from importlib import resources
 from pathlib import Path
 
@@ -74,6 +75,14 @@ def _unit_of(loc) -> str:
 _RANGE = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
 
 
+def _is_nan(value) -> bool:
+    """Whether a field's input reads as NaN (``nan``, ``.nan``, ``float("nan")``)."""
+    try:
+        return math.isnan(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
 def format_errors(exc: ValidationError) -> list[tuple[str, str]]:
     """``(path, message)`` for every error of a pydantic validation, paths in dotted form.
 
@@ -88,6 +97,9 @@ def format_errors(exc: ValidationError) -> list[tuple[str, str]]:
             unit = _unit_of(loc)
             if unit:
                 msg += f" {unit}"
+            if _is_nan(e.get("input")):
+                # a NaN fails every bound: say what it is, not only the bound it "exceeds"
+                msg = f"not a number; {msg[:1].lower()}{msg[1:]}"
         if "input" in e and e["type"] not in ("missing",) and not isinstance(e["input"], dict):
             msg += f" (got {e['input']!r})"
         out.append((_path(loc), msg))

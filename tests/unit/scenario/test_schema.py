@@ -54,6 +54,17 @@ def test_every_error_is_listed_with_its_path_range_and_unit():
     assert "greater than or equal to 2" in paths["rig.drawworks.lines"]
 
 
+# YAML reads `nan` as the text "nan" and `.nan` as the float
+@pytest.mark.parametrize("nan", ["nan", yaml.safe_load(".nan"), float("nan")])
+def test_a_field_given_nan_is_called_not_a_number(nan):
+    # NaN fails every bound, and the message said only "less than or equal to 5"
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["formations"][0]["aggressiveness"] = nan
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    assert dict(info.value.errors)["formations[0].aggressiveness"].startswith("not a number; ")
+
+
 def test_cross_field_errors():
     data = yaml.safe_load(scenario_yaml("short"))
     data["formations"][0]["fracture_gradient"] = "0.9 sg"
