@@ -627,7 +627,14 @@ def hydraulics(
         "flag",
     ):
         trip.add_column(c, justify="right")
-    for v in (-1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 1.5):
+    # round speeds in the units shown: 0.25-1.5 m/s, or 50-300 ft/min in field units
+    if units.unit_for("velocity", sysu) == "ft/min":
+        trip_speeds = [
+            x * 0.3048 / 60.0 for x in (-200.0, -100.0, -50.0, 50.0, 100.0, 200.0, 300.0)
+        ]
+    else:
+        trip_speeds = [-1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 1.5]
+    for v in trip_speeds:
         c = tripping_check(v, case)
         flag = "kick risk" if c.kick_risk else ("loss risk" if c.loss_risk else "ok")
         trip.add_row(

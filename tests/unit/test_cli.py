@@ -364,3 +364,14 @@ def test_drill_off_in_field_units_titles_its_panels_in_feet(tmp_path, monkeypatc
     panels = [t for t in titles if t.endswith(" MD")]
     assert len(panels) == 2  # the short well's shale and sand
     assert all(t.endswith(" ft MD") for t in panels), panels
+
+
+def test_hydraulics_in_field_units_trips_at_round_field_speeds():
+    # the surge and swab table was tabulated at 0.25-1.5 m/s, so its rows read 49.2, 98.4
+    # and 196.9 ft/min; in field units they are 50-300 ft/min, the speeds a driller names
+    res = runner.invoke(app, ["hydraulics", "short", "--units", "field"], terminal_width=200)
+    assert res.exit_code == 0, res.output
+    # the first cell of the tripping table's rows (five columns: six rules)
+    speeds = {ln.split("│")[1].strip() for ln in res.output.splitlines() if ln.count("│") == 6}
+    assert {"-200.0", "-100.0", "-50.0", "50.0", "100.0", "200.0", "300.0"} <= speeds
+    assert "196.9" not in res.output
