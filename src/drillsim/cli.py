@@ -137,7 +137,8 @@ def analyse(
     _show(plan)
 
     # every 300 m, or every 1,000 ft in field units: round numbers in the units shown
-    step = 1000.0 * 0.3048 if units.unit_for("length", sysu) == "ft" else 300.0
+    shown = units.unit_for("length", sysu)
+    step = units.to_si(1000.0 if shown == "ft" else 300.0, shown, "length")
     pts = s.interpolate(np.append(np.arange(0.0, s.md[-1], step), s.md[-1]))
     every = f"{_fmt(step, 'length', sysu, 0)} {_u('length', sysu)}"
     _show(_survey_table(f"Survey (every {every})", pts, sysu))
@@ -629,9 +630,8 @@ def hydraulics(
         trip.add_column(c, justify="right")
     # round speeds in the units shown: 0.25-1.5 m/s, or 50-300 ft/min in field units
     if units.unit_for("velocity", sysu) == "ft/min":
-        trip_speeds = [
-            x * 0.3048 / 60.0 for x in (-200.0, -100.0, -50.0, 50.0, 100.0, 200.0, 300.0)
-        ]
+        field = (-200.0, -100.0, -50.0, 50.0, 100.0, 200.0, 300.0)
+        trip_speeds = [units.to_si(x, "ft/min", "velocity") for x in field]
     else:
         trip_speeds = [-1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 1.5]
     for v in trip_speeds:

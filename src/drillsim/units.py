@@ -549,8 +549,8 @@ def convert_quantity(text: str, to_unit: str) -> float:
     >>> round(convert_quantity("0.5 psi/ft", "sg"), 4)
     1.1533
     """
-    dst, kind = _target_kind(to_unit)
-    if kind is None and dst.dimensionality == _unit("Pa/m").dimensionality:
+    kind = _target_kind(to_unit)
+    if kind == _GRADIENT:
         # a gradient from a density (mud weight, EMW)
         rho = parse_quantity(text, "density")
         return float(convert(rho * STANDARD_GRAVITY, "Pa/m", to_unit))
@@ -569,19 +569,26 @@ def convert_quantity(text: str, to_unit: str) -> float:
     return float(from_si(parse_quantity(text, kind), kind, to_unit))
 
 
-def _target_kind(to_unit: str):
-    """The unit ``to_unit`` and the first kind of :data:`KINDS` of its dimension (None if
-    none): the kind :func:`convert_quantity` reads its quantity as."""
+#: :func:`_target_kind` of a pressure gradient: no kind of :data:`KINDS`, read from a density
+_GRADIENT = "gradient"
+
+
+def _target_kind(to_unit: str) -> str | None:
+    """The kind :func:`convert_quantity` reads a quantity as to give it in ``to_unit``: the
+    first kind of :data:`KINDS` of its dimension, :data:`_GRADIENT` for a pressure gradient
+    (read from a density), None if none."""
     dst = _unit(to_unit)
     if dst.dimensionality == registry.dimensionless.dimensionality:
         # degrees and percent are both pure numbers to pint: an angle only if it is one
         angle = "radian" in str((1 * dst).to_base_units().units)
-        return dst, "angle" if angle else "dimensionless"
+        return "angle" if angle else "dimensionless"
     kind = next(
         (k for k, u in KINDS.items() if u and _unit(u).dimensionality == dst.dimensionality),
         None,
     )
-    return dst, kind
+    if kind is None and dst.dimensionality == _unit("Pa/m").dimensionality:
+        kind = _GRADIENT
+    return kind
 
 
 def assumed_unit(text: str, to_unit: str) -> str | None:
@@ -619,10 +626,10 @@ def assumed_unit(text: str, to_unit: str) -> str | None:
         match = _NUMBER_UNIT.match(s)
         if match is None or match.group(2):
             return None
-    dst, kind = _target_kind(to_unit)
-    if kind is None and dst.dimensionality == _unit("Pa/m").dimensionality:
-        return KINDS["density"]
-    return (KINDS[kind] or None) if kind is not None else None
+    kind = _target_kind(to_unit)
+    if kind is None:
+        return None
+    return KINDS["density" if kind == _GRADIENT else kind] or None
 
 
 def _gradient(text: str) -> float | None:

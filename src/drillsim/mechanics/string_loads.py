@@ -546,6 +546,7 @@ def _helical_limit(g: StringGeometry) -> np.ndarray:
 def vertical_survey(depth: float, step: float = 30.0) -> Survey:
     """A vertical well to ``depth`` [m], > 0, with stations every ``step`` [m], > 0 (for tests,
     examples)."""
+    # 20 km: above the deepest wells drilled (about 12-15 km of measured depth)
     depth = as_scalar("depth", depth, lo=0.0, lo_open=True, hi=20_000.0, unit="m")
     step = as_scalar("step", step, lo=0.0, lo_open=True, unit="m")
     md = np.append(np.arange(0.0, depth, step), depth)
