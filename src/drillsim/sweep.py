@@ -351,6 +351,11 @@ def run_sweep(
                 processes=True,
                 host="127.0.0.1",
                 dashboard_address=None,
+                # the scheduler serves HTTP (health, metrics) even without the dashboard, by
+                # default on port 8787, and only warns when that port is taken -- another
+                # cluster on the machine then fails a run under -W error. A free port the
+                # system picks, on loopback, and still no dashboard.
+                scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
             )
             client = Client(cluster)
         else:

@@ -1,6 +1,9 @@
 """Sweeps: the spec, the plan of runs, and (marked slow) a sweep of 4 short runs on a Dask
 LocalCluster."""
 
+import contextlib
+import socket
+
 import pandas as pd
 import pytest
 import yaml
@@ -85,7 +88,13 @@ def test_four_short_runs_on_a_local_cluster_and_the_report(tmp_path, short_55m):
     base.write_text(yaml.safe_dump(short_55m))
     seen = []
     spec = {**SPEC, "samples": 2, "scenario": base}
-    df = run_sweep(spec, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
+    # Dask's default HTTP port held by someone else, as another cluster on the machine does: the
+    # sweep must not depend on it being free (if it is taken already, that is the same case)
+    with socket.socket() as other:
+        with contextlib.suppress(OSError):
+            other.bind(("127.0.0.1", 8787))
+            other.listen()
+        df = run_sweep(spec, tmp_path, workers=2, progress=lambda d, n: seen.append((d, n)))
     assert len(df) == 4 and (df["error"] == "").all()
     assert df["td_reached"].all()
     assert seen[-1] == (4, 4)
