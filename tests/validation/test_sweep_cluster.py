@@ -40,6 +40,19 @@ def _wait_for(predicate, timeout, what):
     raise AssertionError(f"timed out waiting for {what}")
 
 
+def _listening(pid):
+    """The (host, port) pairs a process and its children listen on (psutil: distributed's)."""
+    import psutil
+
+    root = psutil.Process(pid)
+    return [
+        tuple(c.laddr)
+        for p in (root, *root.children(recursive=True))
+        for c in p.net_connections(kind="tcp")
+        if c.status == psutil.CONN_LISTEN
+    ]
+
+
 def test_a_sweep_on_a_separate_scheduler_and_workers(tmp_path):
     spec = tmp_path / "sweep.yaml"
     spec.write_text(SPEC)
@@ -53,6 +66,10 @@ def test_a_sweep_on_a_separate_scheduler_and_workers(tmp_path):
             "--port",
             "0",
             "--no-dashboard",
+            # its HTTP server (health, metrics) runs without the dashboard too, by default on
+            # 0.0.0.0:8787: on loopback, on a port the system picks
+            "--dashboard-address",
+            "127.0.0.1:0",
             "--scheduler-file",
             str(info),
         ],
@@ -75,6 +92,8 @@ def test_a_sweep_on_a_separate_scheduler_and_workers(tmp_path):
                 "--nthreads",
                 "1",
                 "--no-dashboard",
+                "--dashboard-address",  # each worker's HTTP server, as the scheduler's
+                "127.0.0.1:0",
                 "--host",
                 "127.0.0.1",
             ],
@@ -83,6 +102,9 @@ def test_a_sweep_on_a_separate_scheduler_and_workers(tmp_path):
         )
         df = run_sweep(spec, tmp_path / "out", scheduler=address)
         assert len(df) == 8 and (df["error"] == "").all() and df["td_reached"].all()
+        # every port the cluster's processes listen on is on loopback, HTTP servers included
+        listening = _listening(scheduler.pid) + _listening(worker.pid)
+        assert listening and all(host == "127.0.0.1" for host, _ in listening), listening
     finally:
         for p in (worker, scheduler):
             if p is not None:
