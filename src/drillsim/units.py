@@ -499,12 +499,24 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
     if not math.isfinite(value):
         raise UnitError(f"{kind}: {text!r} is not a finite number")
     try:
-        return float(convert(value, unit, target))
+        out = float(convert(value, unit, target))
     except UnitError as exc:
-        weight = _as_weight(value, unit, kind)
-        if weight is not None:
-            return weight
-        raise UnitError(f"{kind} {text!r}: {exc}") from None
+        out = _as_weight(value, unit, kind)
+        if out is None:
+            raise UnitError(f"{kind} {text!r}: {exc}") from None
+    return _finite(out, text, target, kind)
+
+
+def _finite(out: float, text, unit: str, kind: str | None = None) -> float:
+    """``out``, the value of ``text`` in ``unit``, unless converting it overflowed a float
+    (``"1.8e305 kN"`` is more newtons than a float holds): then UnitError, not ``inf``."""
+    if not math.isfinite(out):
+        where = f"{kind}: " if kind else ""
+        raise UnitError(
+            f"{where}{text!r} is out of range: in {unit or 'the internal unit'} it is more "
+            "than a float holds (about 1.8e308)"
+        )
+    return out
 
 
 #: Standard gravity [m/s^2]: a weight given in mass units (the rig's "12 t" of WOB, a pipe's
@@ -553,20 +565,25 @@ def convert_quantity(text: str, to_unit: str) -> float:
     if kind == _GRADIENT:
         # a gradient from a density (mud weight, EMW)
         rho = parse_quantity(text, "density")
-        return float(convert(rho * STANDARD_GRAVITY, "Pa/m", to_unit))
+        return _finite(float(convert(rho * STANDARD_GRAVITY, "Pa/m", to_unit)), text, to_unit)
     if kind == "density":
         try:
             grad = _gradient(text)
         except UnitError:
             grad = None
         if grad is not None:
-            return float(from_si(grad / STANDARD_GRAVITY, "density", to_unit))
+            return _finite(
+                float(from_si(grad / STANDARD_GRAVITY, "density", to_unit)), text, to_unit
+            )
     if kind is None:
         match = _NUMBER_UNIT.match(str(text))
         if match is None:
             raise UnitError(f"cannot read {text!r} as a number followed by a unit")
-        return float(convert(float(match.group(1)), match.group(2), to_unit))
-    return float(from_si(parse_quantity(text, kind), kind, to_unit))
+        value = float(match.group(1))
+        if not math.isfinite(value):
+            raise UnitError(f"{text!r} is not a finite number")
+        return _finite(float(convert(value, match.group(2), to_unit)), text, to_unit)
+    return _finite(float(from_si(parse_quantity(text, kind), kind, to_unit)), text, to_unit)
 
 
 #: :func:`_target_kind` of a pressure gradient: no kind of :data:`KINDS`, read from a density

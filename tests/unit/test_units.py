@@ -177,6 +177,33 @@ def test_parse_quantity_gives_a_finite_number_or_a_unit_error(text, kind):
     assert isinstance(value, float) and math.isfinite(value), (text, kind, value)
 
 
+@pytest.mark.parametrize(
+    ("text", "kind"),
+    [
+        # finite as written, more than a float holds once converted: 1.8e305 kN is 1.8e308 N,
+        # over the largest double (1.7976931348623157e308); the mass is read as a weight
+        ("1.797693134862316e+305 kN", "force"),
+        ("1e308 klbf", "force"),
+        ("1e305 t", "force"),
+        ("1e308 km", "length"),
+    ],
+)
+def test_a_quantity_that_overflows_in_the_internal_unit_is_an_error_not_inf(text, kind):
+    with pytest.raises(units.UnitError, match=rf"{kind}: .*out of range"):
+        units.parse_quantity(text, kind)
+
+
+@pytest.mark.parametrize(
+    ("text", "to"),
+    [("1e306 kN", "lbf"), ("1e307 sg", "psi/ft"), ("1e305 psi/ft", "sg"), ("1e300 m", "nm")],
+)
+def test_convert_quantity_refuses_a_result_over_a_float(text, to):
+    # the four ways convert_quantity reads: a kind, a gradient from a density, a density
+    # from a gradient, a unit of no kind (nanometres)
+    with pytest.raises(units.UnitError, match="out of range"):
+        units.convert_quantity(text, to)
+
+
 @pytest.mark.parametrize("cache", ["writable", "unusable"])
 def test_the_registry_is_the_same_with_its_cache_or_without(tmp_path, cache):
     # pint's parsed definitions are cached in the user's cache folder; a folder that cannot
