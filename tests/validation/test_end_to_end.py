@@ -8,6 +8,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from contextlib import closing
 
 import numpy as np
 import pandas as pd
@@ -172,6 +173,7 @@ def test_sigkill_keeps_what_was_committed(tmp_path):
     assert len(log) >= samples  # nothing committed was lost
     # the log is whole: one row per simulated second, no gap, up to the last commit
     assert np.allclose(np.diff(log.index.to_numpy()), 1.0)
+    st.close()
 
 
 def test_one_ctrl_c_stops_a_run_cleanly(tmp_path):
@@ -192,7 +194,7 @@ def test_one_ctrl_c_stops_a_run_cleanly(tmp_path):
         time.sleep(0.2)
         if db.exists():
             try:
-                with sqlite3.connect(db, timeout=5.0) as con:
+                with closing(sqlite3.connect(db, timeout=5.0)) as con:
                     rows = con.execute("SELECT COUNT(*) FROM log").fetchone()[0]
             except sqlite3.OperationalError:  # the tables not made yet
                 pass

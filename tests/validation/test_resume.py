@@ -11,6 +11,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from contextlib import closing
 
 import numpy as np
 import pytest
@@ -66,6 +67,7 @@ def test_resume_in_process_is_the_uninterrupted_run(reference, tmp_path):
     got_events = [e for e in store.events(1) if e[1] != "resume"]
     assert got_events == events
     assert store.integrity_ok()
+    store.close()
 
 
 def test_resume_refuses_a_finished_run(reference):
@@ -97,12 +99,12 @@ def _interrupted_with_checkpoint(folder, steps_after: int = 300) -> int:
 
 
 def _rewrite_checkpoint(folder, blob: bytes) -> None:
-    with sqlite3.connect(folder / "drillsim.sqlite") as con:
+    with closing(sqlite3.connect(folder / "drillsim.sqlite")) as con, con:  # commits, closes
         con.execute("UPDATE checkpoints SET state = ? WHERE run_id = 1", (blob,))
 
 
 def _checkpoint_state(folder) -> dict:
-    with sqlite3.connect(folder / "drillsim.sqlite") as con:
+    with closing(sqlite3.connect(folder / "drillsim.sqlite")) as con:
         blob = con.execute("SELECT state FROM checkpoints WHERE run_id = 1").fetchone()[0]
     return pickle.loads(blob)
 
@@ -172,7 +174,7 @@ def _kill_and_resume(folder, delay: float):
         while time.monotonic() < deadline:  # bounded wait for the first checkpoint
             if db.exists():
                 try:
-                    with sqlite3.connect(db, timeout=5.0) as con:
+                    with closing(sqlite3.connect(db, timeout=5.0)) as con:
                         if con.execute("SELECT COUNT(*) FROM checkpoints").fetchone()[0]:
                             break
                 except sqlite3.OperationalError:

@@ -123,11 +123,13 @@ class RunStore:
             os.access(self.folder, os.W_OK) and os.access(self.path, os.W_OK)
         )
         if self.read_only:
+            self.db = None
             try:
                 # immutable: no -shm/-wal can be made in a folder that cannot be written
                 self.db = sqlite3.connect(f"file:{self.path}?mode=ro&immutable=1", uri=True)
                 self.db.execute("SELECT COUNT(*) FROM runs").fetchone()
             except sqlite3.Error as exc:
+                self._close_failed()
                 raise StoreError(
                     f"cannot read the run store in {self.folder} (read-only): {exc}"
                 ) from None
@@ -137,6 +139,7 @@ class RunStore:
                 f"cannot make a run store in {self.folder}: the folder is read-only "
                 "(--store names another)"
             )
+        self.db = None
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
             self.db = sqlite3.connect(self.path, timeout=30.0)
@@ -145,10 +148,28 @@ class RunStore:
             self.db.executescript(_SCHEMA)
             self.db.commit()
         except (OSError, sqlite3.Error) as exc:
+            self._close_failed()
             raise StoreError(f"cannot open the run store in {self.folder}: {exc}") from None
 
+    def _close_failed(self) -> None:
+        # a connection made before the open failed (a file that is not a database, a schema
+        # that cannot be written) is closed, not left to the garbage collector with its file
+        # handle (Python 3.13 warns of such a connection)
+        if self.db is not None:
+            self.db.close()
+            self.db = None
+
     def close(self):
+        """Close the store's connection (what was committed stays; a writer's uncommitted
+        rows are the writer's to commit first)."""
         self.db.close()
+
+    def __enter__(self) -> RunStore:
+        """``with RunStore(folder) as store:`` closes the store at the block's end."""
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     # -- writing -------------------------------------------------------------------------------
     def require_writable(self) -> None:

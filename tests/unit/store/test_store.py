@@ -25,6 +25,7 @@ def test_write_read_and_states(tmp_path):
     w2 = st.new_run("seeded", "name: s\nsimulation: {seed: 42}\n", [("a", "m")])
     w2.finish("finished", {})
     assert st.runs()[1]["seed"] == 42
+    st.close()
 
 
 def test_a_dead_writer_leaves_an_interrupted_run(tmp_path):
@@ -40,6 +41,7 @@ def test_a_dead_writer_leaves_an_interrupted_run(tmp_path):
     st = RunStore(tmp_path)
     run = st.runs()[0]
     assert run["state"] == "interrupted" and run["samples"] == 5
+    st.close()
 
 
 def test_optimiser_results_round_trip_and_errors(tmp_path):
@@ -60,6 +62,7 @@ def test_optimiser_results_round_trip_and_errors(tmp_path):
         st.optimiser_results(other.run_id)
     with pytest.raises(ValueError, match="no run 99"):
         st.optimiser_results(99)
+    st.close()
 
 
 def test_commits_are_grouped_by_wall_time(tmp_path):
@@ -86,6 +89,7 @@ def test_commits_are_grouped_by_wall_time(tmp_path):
     assert seen() == 101
     reader.close()
     w.finish("finished", {})
+    st.close()
 
 
 def test_a_row_is_stored_as_numpy_casts_it_to_float32(tmp_path):
@@ -115,6 +119,7 @@ def test_a_row_is_stored_as_numpy_casts_it_to_float32(tmp_path):
     expected = np.asarray(row, dtype=np.float32)
     assert log[0].astype(np.float32).tobytes() == expected.tobytes()
     assert np.isnan(log[1][0]) and log[1][1:].astype(np.float32).tobytes() == expected[1:].tobytes()
+    st.close()
 
 
 def test_the_log_is_read_a_block_of_rows_at_a_time_the_same_and_in_less_memory(

@@ -28,6 +28,37 @@ def test_a_store_that_is_a_file_is_a_clear_error(tmp_path):
     assert res.exit_code == 2
 
 
+@pytest.mark.parametrize("writable", [True, False], ids=["writable", "read-only"])
+def test_a_file_that_is_no_database_is_a_clear_error_and_its_connection_closed(
+    tmp_path, monkeypatch, writable
+):
+    # sqlite opens any file and fails at the first statement: the error names the store, and
+    # the connection it made is closed there, not left open until the garbage collector
+    import drillsim.store.sqlite as sqlite_store
+
+    (tmp_path / RunStore.FILE).write_bytes(b"not a database, " * 64)
+    made, real_connect = [], sqlite3.connect
+
+    def connect(*args, **kwargs):
+        made.append(real_connect(*args, **kwargs))
+        return made[-1]
+
+    monkeypatch.setattr(sqlite_store.sqlite3, "connect", connect)
+    monkeypatch.setattr(sqlite_store.os, "access", lambda *a: writable)
+    with pytest.raises(StoreError, match=r"cannot (open|read) the run store"):
+        RunStore(tmp_path)
+    assert len(made) == 1
+    with pytest.raises(sqlite3.ProgrammingError, match="closed"):
+        made[0].execute("SELECT 1")
+
+
+def test_a_store_closes_at_the_end_of_a_with_block(tmp_path):
+    with RunStore(tmp_path) as store:
+        store.new_run("demo", "x", [("a", "m")]).finish("finished", {})
+    with pytest.raises(sqlite3.ProgrammingError, match="closed"):
+        store.runs()
+
+
 def test_a_full_disk_stops_the_run_and_keeps_what_was_committed(tmp_path):
     r = make_runner("short", tmp_path)
     r.start()
