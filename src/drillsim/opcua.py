@@ -185,6 +185,29 @@ async def init_server(server: Server, cache: Path | None = None) -> None:
     await server.init(shelf)
 
 
+def close_address_space(server: Server) -> None:
+    """Close the shelf a server read its standard address space from (:func:`init_server`).
+
+    asyncua opens the shelf at ``init`` and never closes it; the garbage collector closes it
+    later, on whichever thread it runs. Under Python 3.13, whose shelves are sqlite files by
+    default, a close from another thread than the one that opened it fails, and the
+    connection is reported unclosed. Called on the server's own loop after it stops; a server
+    that built its space without a shelf, or an asyncua that keeps it elsewhere, is left as
+    it is.
+    """
+    shelf = address_space_shelf(server)
+    if shelf is not None:
+        shelf.close()
+
+
+def address_space_shelf(server: Server) -> shelve.Shelf | None:
+    """The shelf a server reads its standard address space from, None if it built the space
+    without one (or keeps it where this asyncua does not)."""
+    nodes = getattr(getattr(server.iserver, "aspace", None), "_nodes", None)
+    source = getattr(nodes, "source", None)
+    return source if isinstance(source, shelve.Shelf) else None
+
+
 @dataclass(frozen=True)
 class _Var:
     folder: str
@@ -515,6 +538,7 @@ class RigServer:
                 await clock
             internal.time_task = None
         await self.server.stop()
+        close_address_space(self.server)
 
     def _on_frame(self, frame) -> None:
         """Beside a display (its thread): publish the readings, at most every

@@ -68,6 +68,25 @@ def test_the_address_space_is_browsed_with_units(tmp_path):
     assert _run(_served(tmp_path, body))
 
 
+def test_a_stopped_server_has_closed_the_shelf_it_read_its_address_space_from(tmp_path):
+    # asyncua never closes it: left to the garbage collector, on Python 3.13 (sqlite shelves)
+    # its close fails from any other thread and the connection is reported unclosed
+    from drillsim.opcua import address_space_shelf
+
+    shelves = []
+
+    async def body(rig, url):
+        shelves.append(address_space_shelf(rig.server))
+        if shelves[0] is not None:
+            assert shelves[0]["i=2253"] is not None  # open and read while the server runs
+
+    _run(_served(tmp_path, body))
+    if shelves[0] is None:
+        pytest.skip("no shelf of the address space on this machine (its cache folder unusable)")
+    with pytest.raises(ValueError, match="closed shelf"):
+        shelves[0]["i=2253"]
+
+
 def test_anonymous_clients_read_but_cannot_write_or_advance(tmp_path):
     async def body(rig, url):
         async with Client(url) as c:
@@ -295,7 +314,7 @@ def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it
     # processes would each build one, and the first moved into place would stand)
     from asyncua import Server
 
-    from drillsim.opcua import init_server
+    from drillsim.opcua import close_address_space, init_server
 
     cache = tmp_path / "cache"
     # what a process killed while building a shelf two hours ago left: removed; one that
@@ -309,33 +328,46 @@ def test_two_servers_making_the_shelf_at_once_both_read_it_and_a_third_reuses_it
     async def both():
         a, b = Server(), Server()
         await asyncio.gather(init_server(a, cache=cache), init_server(b, cache=cache))
-        return [await _standard_names(s) for s in (a, b)]
+        names = [await _standard_names(s) for s in (a, b)]
+        for s in (a, b):
+            close_address_space(s)
+        return names
+
+    def shelf_files():
+        # the shelf's files and their times; sqlite's shared-memory index, where shelves are
+        # sqlite files (Python 3.13 on), is written by every reader and is left out
+        kept = [p for p in cache.iterdir() if not p.name.endswith("-shm")]
+        return {p.name: p.stat().st_mtime_ns for p in kept}
 
     first, second = _run(both())
-    files = {p.name: p.stat().st_mtime_ns for p in cache.iterdir()}
-    assert "aspace" in files and len(files) > 1  # the shelf and what asyncua looks for
+    files = shelf_files()
+    assert "aspace" in files  # what asyncua looks for
     builds = [p.name for p in tmp_path.iterdir() if p.name.startswith(".build-")]
     assert builds == [".build-now"]  # its own cleaned up, the stale one removed
 
     async def third():
         srv = Server()
         await init_server(srv, cache=cache)
-        return await _standard_names(srv)
+        names = await _standard_names(srv)
+        close_address_space(srv)
+        return names
 
     assert _run(third()) == first == second and len(first) > 50
     # read, not made again
-    assert {p.name: p.stat().st_mtime_ns for p in cache.iterdir()} == files
+    assert shelf_files() == files
 
 
 def test_without_a_usable_shelf_the_server_builds_the_same_space_itself(tmp_path):
     from asyncua import Server
 
-    from drillsim.opcua import init_server
+    from drillsim.opcua import close_address_space, init_server
 
     async def names(cache):
         srv = Server()
         await init_server(srv, cache=cache)
-        return await _standard_names(srv)
+        out = await _standard_names(srv)
+        close_address_space(srv)
+        return out
 
     from_shelf = _run(names(None))  # the user's cache: made once, then read
     # a file where the cache folder would be: no shelf can be made; asyncua builds the space,
