@@ -1,7 +1,5 @@
 """A real well's WITSML tree becomes a scenario that validates and drills: Volve 15/9-F-9."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from typer.testing import CliRunner
@@ -11,10 +9,12 @@ from drillsim.io.witsml import read_witsml_trajectory
 from drillsim.io.witsml_scenario import scenario_from_witsml
 from drillsim.runner import make_runner
 from drillsim.scenario import assemble, load_scenario
+from tests.conftest import SHARED_DATA
 
-F9 = Path(__file__).resolve().parents[3] / "shared" / "data" / "volve" / "15_9-F-9"
+F9 = SHARED_DATA / "volve" / "15_9-F-9"
 pytestmark = pytest.mark.skipif(
-    not F9.is_dir(), reason="../shared/data (the Volve WITSML trees) is absent"
+    not F9.is_dir(),
+    reason=f"the Volve WITSML tree is absent at {F9} (../shared/data or DRILLSIM_SHARED_DATA)",
 )
 
 

@@ -2,7 +2,6 @@
 like the Volve documents (an independent XML parse finds their elements and units)."""
 
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,9 +12,10 @@ from drillsim.io.witsml import read_witsml_log, read_witsml_trajectory
 from drillsim.io.witsml_export import export_witsml
 from drillsim.runner import make_runner
 from drillsim.store import RunStore
+from tests.conftest import SHARED_DATA
 
 NS = "{http://www.witsml.org/schemas/1series}"
-VOLVE = Path(__file__).resolve().parents[4] / "shared" / "data" / "volve" / "15_9-F-9"
+VOLVE = SHARED_DATA / "volve" / "15_9-F-9"
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +86,10 @@ def test_the_trajectory_reads_back_equal(exported):
     np.testing.assert_allclose(sv.reference["dls"], survey["DLS [deg/30m]"], atol=1e-9)
 
 
-@pytest.mark.skipif(not VOLVE.is_dir(), reason="../shared/data (the Volve documents) is absent")
+@pytest.mark.skipif(
+    not VOLVE.is_dir(),
+    reason=f"the Volve documents are absent at {VOLVE} (../shared/data or DRILLSIM_SHARED_DATA)",
+)
 def test_shaped_like_the_volve_documents(exported):
     out, _, _, _ = exported
 
