@@ -68,6 +68,8 @@ __all__ = [
     "NodeController",
     "RigServer",
     "address_space_cache",
+    "address_space_shelf",
+    "close_address_space",
     "init_server",
 ]
 

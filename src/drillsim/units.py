@@ -561,20 +561,23 @@ def convert_quantity(text: str, to_unit: str) -> float:
     >>> round(convert_quantity("0.5 psi/ft", "sg"), 4)
     1.1533
     """
+    return _finite(_converted(text, to_unit), text, to_unit)
+
+
+def _converted(text: str, to_unit: str) -> float:
+    """:func:`convert_quantity` before its overflow check: the four ways it reads ``text``."""
     kind = _target_kind(to_unit)
     if kind == _GRADIENT:
         # a gradient from a density (mud weight, EMW)
         rho = parse_quantity(text, "density")
-        return _finite(float(convert(rho * STANDARD_GRAVITY, "Pa/m", to_unit)), text, to_unit)
+        return float(convert(rho * STANDARD_GRAVITY, "Pa/m", to_unit))
     if kind == "density":
         try:
             grad = _gradient(text)
         except UnitError:
             grad = None
         if grad is not None:
-            return _finite(
-                float(from_si(grad / STANDARD_GRAVITY, "density", to_unit)), text, to_unit
-            )
+            return float(from_si(grad / STANDARD_GRAVITY, "density", to_unit))
     if kind is None:
         match = _NUMBER_UNIT.match(str(text))
         if match is None:
@@ -582,8 +585,8 @@ def convert_quantity(text: str, to_unit: str) -> float:
         value = float(match.group(1))
         if not math.isfinite(value):
             raise UnitError(f"{text!r} is not a finite number")
-        return _finite(float(convert(value, match.group(2), to_unit)), text, to_unit)
-    return _finite(float(from_si(parse_quantity(text, kind), kind, to_unit)), text, to_unit)
+        return float(convert(value, match.group(2), to_unit))
+    return float(from_si(parse_quantity(text, kind), kind, to_unit))
 
 
 #: :func:`_target_kind` of a pressure gradient: no kind of :data:`KINDS`, read from a density

@@ -122,8 +122,8 @@ class RunStore:
         self.read_only = self.path.is_file() and not (
             os.access(self.folder, os.W_OK) and os.access(self.path, os.W_OK)
         )
+        self.db = None  # until a connection is made; closed by _close_failed if the open fails
         if self.read_only:
-            self.db = None
             try:
                 # immutable: no -shm/-wal can be made in a folder that cannot be written
                 self.db = sqlite3.connect(f"file:{self.path}?mode=ro&immutable=1", uri=True)
@@ -139,7 +139,6 @@ class RunStore:
                 f"cannot make a run store in {self.folder}: the folder is read-only "
                 "(--store names another)"
             )
-        self.db = None
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
             self.db = sqlite3.connect(self.path, timeout=30.0)
