@@ -539,8 +539,11 @@ class RigServer:
             with contextlib.suppress(asyncio.CancelledError):
                 await clock
             internal.time_task = None
-        await self.server.stop()
-        close_address_space(self.server)
+        try:
+            await self.server.stop()
+        finally:
+            # the shelf is closed even when asyncua's own stop fails (a transport already gone)
+            close_address_space(self.server)
 
     def _on_frame(self, frame) -> None:
         """Beside a display (its thread): publish the readings, at most every

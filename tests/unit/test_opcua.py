@@ -87,6 +87,31 @@ def test_a_stopped_server_has_closed_the_shelf_it_read_its_address_space_from(tm
         shelves[0]["i=2253"]
 
 
+def test_the_shelf_is_closed_when_the_servers_own_stop_fails(tmp_path, monkeypatch):
+    # asyncua's stop can raise (a transport already closed under it); the error reaches the
+    # caller and the shelf is closed all the same, not left to the garbage collector
+    from drillsim.opcua import address_space_shelf
+
+    shelves = []
+
+    async def body(rig, url):
+        shelves.append(address_space_shelf(rig.server))
+        real_stop = rig.server.stop
+
+        async def failing_stop():
+            await real_stop()
+            raise RuntimeError("transport gone")
+
+        monkeypatch.setattr(rig.server, "stop", failing_stop)
+
+    with pytest.raises(RuntimeError, match="transport gone"):
+        _run(_served(tmp_path, body))
+    if shelves[0] is None:
+        pytest.skip("no shelf of the address space on this machine (its cache folder unusable)")
+    with pytest.raises(ValueError, match="closed shelf"):
+        shelves[0]["i=2253"]
+
+
 def test_anonymous_clients_read_but_cannot_write_or_advance(tmp_path):
     async def body(rig, url):
         async with Client(url) as c:
