@@ -193,9 +193,9 @@ def close_address_space(server: Server) -> None:
     asyncua opens the shelf at ``init`` and never closes it; the garbage collector closes it
     later, on whichever thread it runs. Under Python 3.13, whose shelves are sqlite files by
     default, a close from another thread than the one that opened it fails, and the
-    connection is reported unclosed. Called on the server's own loop after it stops; a server
-    that built its space without a shelf, or an asyncua that keeps it elsewhere, is left as
-    it is.
+    connection is reported unclosed. Called on the server's own loop after it stops, or
+    fails to stop (:meth:`RigServer.stop`); a server that built its space without a shelf, or
+    an asyncua that keeps it elsewhere, is left as it is.
     """
     shelf = address_space_shelf(server)
     if shelf is not None:
