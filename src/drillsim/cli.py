@@ -425,16 +425,18 @@ def hydraulics(
         margin_emw = units.parse_quantity(margin, "density")
     except units.UnitError as exc:
         raise typer.BadParameter(str(exc)) from None
-    for name, value, lo, hi, unit, shown in (
-        ("--flow", q, 0.0, MAX_FLOW_RATE, "m^3/s", "12,000 L/min"),
-        ("--rop", rop_ms, 0.0, 0.1, "m/s", "360 m/h"),
-        ("--margin", margin_emw, 0.0, 500.0, "kg/m^3", "0.5 sg"),
+    for name, text, value, lo, hi, unit, shown in (
+        ("--flow", flow, q, 0.0, MAX_FLOW_RATE, "m^3/s", "12,000 L/min"),
+        ("--rop", rop, rop_ms, 0.0, 0.1, "m/s", "360 m/h"),
+        ("--margin", margin, margin_emw, 0.0, 500.0, "kg/m^3", "0.5 sg"),
     ):
         # the stated maximum itself is allowed: 12,000 L/min is 0.2 m^3/s to the last bit or so
         if not lo <= value <= hi * (1.0 + 1e-12) or (name == "--flow" and value <= 0.0):
             bracket = "(" if name == "--flow" else "["
+            # what the user typed first, in the unit typed, then as the range is stated
+            given = f"{text!r} ({value:.6g} {unit})" if text else f"{value:.6g} {unit}"
             raise typer.BadParameter(
-                f"{value:.6g} {unit} is outside {bracket}{lo:g}, {hi:g}] {unit} (up to {shown})",
+                f"{given} is outside {bracket}{lo:g}, {hi:g}] {unit} (up to {shown})",
                 param_hint=name,
             )
     q = min(q, MAX_FLOW_RATE)  # the maximum written in L/min converts a rounding over it

@@ -274,6 +274,10 @@ def test_hydraulics_takes_its_stated_maximum_flow_and_names_a_zero_speed():
     assert "over the pumps'" in _words(top.output) and "Traceback" not in top.output
     over = runner.invoke(app, ["hydraulics", "short", "--flow", "12001 L/min"])
     assert over.exit_code == 2 and "is outside" in _words(over.output)
+    # the error quotes what was typed, in its unit, not only the flow in m^3/s
+    assert "'12001 L/min'" in _words(over.output)
+    backwards = runner.invoke(app, ["hydraulics", "short", "--rop", "-5 ft/h"])
+    assert backwards.exit_code == 2 and "'-5 ft/h'" in _words(backwards.output)
     # a zero rotary speed: the option's own error, not an argument the command does not have
     still = runner.invoke(app, ["hydraulics", "--rpm", "0"])
     assert still.exit_code == 2 and "depth of cut per revolution" in _words(still.output)
