@@ -26,6 +26,44 @@ app = typer.Typer(
 console = Console()
 
 
+def _print_version(value: bool) -> None:
+    """``--version``: drillsim's version and the interpreter's and kernels' beside it (what a
+    bug report needs), then exit."""
+    if not value:
+        return
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    import drillsim
+
+    def installed(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "not installed"
+
+    console.print(
+        f"drillsim {drillsim.__version__} (Python {platform.python_version()}; "
+        f"numpy {installed('numpy')}, numba {installed('numba')})",
+        markup=False,
+        highlight=False,
+    )
+    raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False,
+        "--version",
+        callback=_print_version,
+        is_eager=True,
+        help="Show drillsim's version (and Python's, numpy's, numba's) and exit.",
+    ),
+) -> None:
+    pass
+
+
 def _show(table: Table) -> None:
     """Print a table with every number and word whole.
 

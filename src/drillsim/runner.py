@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import importlib.metadata
 import inspect
 import math
 import pickle
@@ -37,6 +36,7 @@ from pathlib import Path
 
 import yaml
 
+import drillsim
 from drillsim._validate import as_scalar
 from drillsim.automation import AutoDriller, RoadmapDriller
 from drillsim.engine import Simulator
@@ -115,11 +115,7 @@ def _build() -> tuple[str, str]:
     for path in sorted(root.rglob("*.py")):
         digest.update(path.relative_to(root).as_posix().encode() + b"\0")
         digest.update(path.read_bytes() + b"\0")
-    try:
-        version = importlib.metadata.version("drillsim")
-    except importlib.metadata.PackageNotFoundError:  # sources on the path, not installed
-        version = "unknown"
-    return version, digest.hexdigest()
+    return drillsim.__version__, digest.hexdigest()
 
 
 def _restore(blob: bytes, run_id: int) -> dict:

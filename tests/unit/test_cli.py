@@ -379,3 +379,19 @@ def test_hydraulics_in_field_units_trips_at_round_field_speeds():
     speeds = {ln.split("│")[1].strip() for ln in res.output.splitlines() if ln.count("│") == 6}
     assert {"-200.0", "-100.0", "-50.0", "50.0", "100.0", "200.0", "300.0"} <= speeds
     assert "196.9" not in res.output
+
+
+def test_version_names_drillsim_and_what_it_runs_on():
+    import importlib.metadata
+    import platform
+
+    res = runner.invoke(app, ["--version"])
+    assert res.exit_code == 0, res.output
+    said = _words(res.output)
+    # read independently of the package: pip's metadata and the interpreter running the test
+    assert said.startswith(f"drillsim {importlib.metadata.version('drillsim')} ")
+    assert f"Python {platform.python_version()}" in said
+    assert f"numba {importlib.metadata.version('numba')}" in said
+    # the option runs before any command, and a command still runs without it
+    assert runner.invoke(app, ["--version", "convert", "1 in", "mm"]).output == res.output
+    assert "25.4 mm" in runner.invoke(app, ["convert", "1 in", "mm"]).output
