@@ -426,10 +426,12 @@ class LiveSession:
                 current = ctl.limits.model_dump()
             else:
                 current = dict(self._runner_limits())
+            given = {**current, **values}
             try:
-                DrillerLimits.model_validate({**current, **values})
+                DrillerLimits.model_validate(given)
             except ValidationError as exc:
-                raise OperatorError(_errors("limits", exc, format_errors)) from None
+                found = format_errors(exc, given, DrillerLimits)
+                raise OperatorError(_errors("limits", found)) from None
             return lambda: self._apply_limits(values)
         if what == "roadmap":
             from pydantic import ValidationError
@@ -444,10 +446,12 @@ class LiveSession:
                     f"{', '.join(_ROADMAP_FIELDS)}"
                 )
             road = r.scenario.roadmap_at(r.simulator.hole_depth)
+            given = {**road.model_dump(), **values}
             try:
-                RoadmapStep.model_validate({**road.model_dump(), **values})
+                RoadmapStep.model_validate(given)
             except ValidationError as exc:
-                raise OperatorError(_errors("roadmap", exc, format_errors)) from None
+                found = format_errors(exc, given, RoadmapStep)
+                raise OperatorError(_errors("roadmap", found)) from None
             return lambda: self._apply_roadmap(values)
         if what == "speed":
             speed = self._check_speed(values.get("speed"))
@@ -1047,9 +1051,10 @@ def _show(v) -> str:
     return str(v)
 
 
-def _errors(prefix: str, exc, format_errors) -> str:
+def _errors(prefix: str, found: list[tuple[str, str]]) -> str:
+    """A refused change's ``(path, message)`` pairs as one line, under ``prefix``."""
     parts = []
-    for path, msg in format_errors(exc):
+    for path, msg in found:
         where = prefix if not path or path.startswith("(") else f"{prefix}.{path}"
         parts.append(f"{where}: {msg}")
     return "; ".join(parts)

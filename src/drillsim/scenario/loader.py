@@ -42,9 +42,8 @@ def _path(loc) -> str:
     return out or "(scenario)"
 
 
-def _unit_of(loc) -> str:
-    """The unit of the field at ``loc`` from its schema description, '' if none."""
-    model = Scenario
+def _unit_of(loc, model=Scenario) -> str:
+    """The unit of the field at ``loc`` of ``model`` from its schema description, '' if none."""
     field = None
     for part in loc:
         if isinstance(part, int) or model is None:
@@ -83,25 +82,53 @@ def _is_nan(value) -> bool:
         return False
 
 
-def format_errors(exc: ValidationError) -> list[tuple[str, str]]:
+_ABSENT = object()
+
+
+def _raw_at(data, loc):
+    """The value at ``loc`` in the data as given (before validation), or ``_ABSENT``."""
+    for part in loc:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return _ABSENT
+    return data
+
+
+def format_errors(exc: ValidationError, data=None, model=Scenario) -> list[tuple[str, str]]:
     """``(path, message)`` for every error of a pydantic validation, paths in dotted form.
 
     Range errors carry the field's unit: ``mud.density: Input should be less than or equal to
-    2600 kg/m^3 (got 5000.0)``.
+    2600 kg/m^3 (got 5000.0 kg/m^3)``. With the ``data`` as given, a quantity written with
+    its unit is quoted as written beside its SI value: ``well.kickoff_md: Input should be
+    less than or equal to 15000 m (got '1200 furlong', 241402.1 m)``. ``model`` is the
+    pydantic model that was validated (the scenario's, or one of its parts), whose fields'
+    units are read.
     """
     out = []
     for e in exc.errors():
         loc = [p for p in e["loc"] if not (isinstance(p, str) and p in ("rss", "bent_motor"))]
         msg = e["msg"].removeprefix("Value error, ")
+        unit = ""
         if e["type"] in _RANGE:
-            unit = _unit_of(loc)
+            unit = _unit_of(loc, model)
             if unit:
                 msg += f" {unit}"
             if _is_nan(e.get("input")):
                 # a NaN fails every bound: say what it is, not only the bound it "exceeds"
                 msg = f"not a number; {msg[:1].lower()}{msg[1:]}"
         if "input" in e and e["type"] not in ("missing",) and not isinstance(e["input"], dict):
-            msg += f" (got {e['input']!r})"
+            value = e["input"]
+            raw = _raw_at(data, loc) if data is not None else _ABSENT
+            numeric = isinstance(value, int | float) and not isinstance(value, bool)
+            if unit and numeric and isinstance(raw, str):
+                # the text converted to SI before the bound was checked: both, so that a
+                # unit misread ("1200 furlong") or mistyped is seen in the user's own terms
+                msg += f" (got {raw!r}, {value:.7g} {unit})"
+            elif unit and numeric and not _is_nan(value):
+                msg += f" (got {value!r} {unit})"
+            else:
+                msg += f" (got {value!r})"
         out.append((_path(loc), msg))
     return out
 
@@ -159,7 +186,7 @@ def load_scenario(source) -> Scenario:
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(label, format_errors(exc)) from None
+        raise ScenarioError(label, format_errors(exc, data)) from None
 
 
 def scenario_yaml(name: str) -> str:

@@ -127,6 +127,9 @@ def test_a_limit_change_reaches_the_setpoint_and_the_store(live, until):
         ("limits", {"wob_mx": 1e5}, "unknown limit 'wob_mx'"),
         ("limits", {"rpm_max": 900}, "less than or equal to 400"),
         ("roadmap", {"wob_min": "900 kN"}, "below wob_min"),
+        # quoted as typed beside the SI value it was read as (99,000 L/min is 1.65 m^3/s)
+        ("roadmap", {"flow_rate": "99000 L/min"}, r"got '99000 L/min', 1\.65 m\^3/s"),
+        ("limits", {"rpm_max": 900}, r"400 rpm \(got 900 rpm\)"),
         ("roadmap", {"from_md": 0.0}, "unknown roadmap field"),
         ("speed", {"speed": 0.0}, "speed must be in"),
         ("speed", {"speed": "fast"}, "speed must be a number"),

@@ -302,6 +302,22 @@ def test_a_rock_strength_below_the_softest_clay_is_refused_with_its_unit():
         load_scenario(data)
 
 
+def test_a_quantity_out_of_range_is_quoted_as_written_beside_its_si_value():
+    # 60,000 ft is 18,288 m (0.3048 m a foot), over the 15,000 m a kickoff may be: the error
+    # shows what the file says and what it was read as, so a wrong unit is seen at once
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["well"]["kickoff_md"] = "60000 ft"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    msg = dict(info.value.errors)["well.kickoff_md"]
+    assert msg.endswith("15000 m (got '60000 ft', 18288 m)")
+    # a bare number is already SI: it is shown with the unit it was read in
+    data["well"]["kickoff_md"] = 20000
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    assert dict(info.value.errors)["well.kickoff_md"].endswith("(got 20000.0 m)")
+
+
 def test_an_optional_quantity_out_of_range_names_its_unit():
     # rop_max is optional (Rop | None): its unit had been left out of the range error
     data = yaml.safe_load(scenario_yaml("short"))
