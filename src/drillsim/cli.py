@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -62,6 +63,51 @@ def _main(
     ),
 ) -> None:
     pass
+
+
+def _output_file(path: Path, option: str) -> Path:
+    """A file a command is asked to write, checked before the work: its folder is made if
+    missing (as the folder outputs are); a usage error naming the option where the path is a
+    folder or its folder cannot be made."""
+    if path.is_dir():
+        raise typer.BadParameter(f"{str(path)!r} is a folder; give a file name", param_hint=option)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise typer.BadParameter(
+            f"{str(path)!r}: its folder cannot be made ({exc.strerror or exc})", param_hint=option
+        ) from None
+    return path
+
+
+def _output_folder(path: Path, option: str) -> Path:
+    """A folder a command is asked to write into, checked before the work (and made after
+    it, so that a command refused for its input leaves none): a usage error naming the option
+    where a file stands there, or stands on its way."""
+    for part in (path, *path.parents):
+        if part.exists():
+            if not part.is_dir():
+                raise typer.BadParameter(
+                    f"{str(path)!r}: {str(part)!r} is a file, not a folder", param_hint=option
+                )
+            break
+    return path
+
+
+@contextmanager
+def _writing(path: Path):
+    """Around a file's write: an OS error (a full disk, no permission) said on stderr with the
+    path, exit code 1, no traceback."""
+    try:
+        yield
+    except OSError as exc:
+        Console(stderr=True).print(
+            f"error: could not write {path}: {exc.strerror or exc}",
+            style="red",
+            soft_wrap=True,
+            markup=False,
+        )
+        raise typer.Exit(1) from None
 
 
 def _show(table: Table) -> None:
@@ -233,6 +279,8 @@ def loads(
     from drillsim.analysis import string_loads
     from drillsim.mechanics import MODES
 
+    if plot is not None:
+        _output_file(plot, "--plot")
     if unit_system not in units.SYSTEMS:
         raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
     if mode not in MODES:
@@ -354,7 +402,8 @@ def loads(
             ax.legend(fontsize=8, loc="lower left")
         fig.suptitle(f"{w.name}: string loads, bit at {res.bit_depth:,.0f} m, {mode}")
         fig.tight_layout()
-        fig.savefig(plot, dpi=110)
+        with _writing(plot):
+            fig.savefig(plot, dpi=110)
         plt.close(fig)
         console.print(f"wrote {plot}")
 
@@ -716,6 +765,7 @@ def sss_map_command(
 
     from drillsim.dynamics import BitRockFriction, lumped_model, sss_map
 
+    _output_file(output, "--output")
     w = _well_or_exit(scenario)
     model = lumped_model(w.string, w.plan.total_depth, 19)
     wob = np.linspace(25e3, 250e3, points)
@@ -738,7 +788,8 @@ def sss_map_command(
         fontsize=10,
     )
     fig.tight_layout()
-    fig.savefig(output, dpi=110)
+    with _writing(output):
+        fig.savefig(output, dpi=110)
     plt.close(fig)
     console.print(
         f"{points} x {points} map, {duration:g} s per point, in {wall:.2f} s "
@@ -769,6 +820,7 @@ def drill_off_command(
 
     from drillsim.analysis import drill_off, formation_intervals, founder_wob
 
+    _output_file(output, "--output")
     if unit_system not in units.SYSTEMS:
         raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
     sc = _load_or_exit(scenario)
@@ -826,7 +878,8 @@ def drill_off_command(
         fontsize=10,
     )
     fig.tight_layout()
-    fig.savefig(output, dpi=110)
+    with _writing(output):
+        fig.savefig(output, dpi=110)
     plt.close(fig)
     _show(t)
     console.print(f"wrote {output}")
@@ -860,6 +913,7 @@ def sweep(
         return
     if out is None:
         raise typer.BadParameter("give the output folder with -o OUT", param_hint="--out")
+    _output_folder(out, "--out")
     try:
         with Progress(
             "[bold]sweep", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console
@@ -960,6 +1014,7 @@ def calibrate(
 
     from drillsim.calibration import calibrate as run_calibration
 
+    _output_folder(output, "--output")
     log, sv = _log_and_survey(log_path, survey_path, mapping)
     sc = _load_or_exit(scenario)
 
@@ -976,7 +1031,8 @@ def calibrate(
         cal = run_calibration(log, sc, sv, window=window)
     except ValueError as exc:
         _exit_with(exc)
-    output.mkdir(parents=True, exist_ok=True)
+    with _writing(output):
+        output.mkdir(parents=True, exist_ok=True)
     table = Table(title=escape(f"Calibration of {sc.name} on {log_path.name}"))
     for col in ("estimate", "value", "std. error", "unit", "verdict"):
         table.add_column(col, overflow="fold")
@@ -1006,13 +1062,15 @@ def replay(
     modelled hookload, torque and SPP with the measured."""
     from drillsim.replay import replay as run_replay
 
+    _output_folder(output, "--output")
     log, sv = _log_and_survey(log_path, survey_path, mapping)
     sc = _load_or_exit(scenario)
     try:
         res = run_replay(log, sc, sv, bin_size=bin_size)
     except ValueError as exc:
         _exit_with(exc)
-    output.mkdir(parents=True, exist_ok=True)
+    with _writing(output):
+        output.mkdir(parents=True, exist_ok=True)
     summary = res.summary()
     table = Table(title=escape(f"Replay of {log_path.name} on {sc.name}: measured - modelled"))
     for col in ("channel", "points", "mean measured", "mean residual", "residual std"):
@@ -1114,6 +1172,8 @@ def scenario_from_witsml_command(
 
     if not folder.is_dir():
         raise typer.BadParameter(f"{folder} is not a folder", param_hint="FOLDER")
+    if output is not None:
+        _output_file(output, "--output")
     try:
         data, notes = scenario_from_witsml(folder, name)
     except ValueError as exc:
@@ -1131,7 +1191,8 @@ def scenario_from_witsml_command(
     if output is None:
         typer.echo(header + text)
     else:
-        output.write_text(header + text)
+        with _writing(output):
+            output.write_text(header + text)
         console.print(f"wrote {output}")
     console.print("taken from the defaults or adjusted:")
     for n in notes:
@@ -1232,6 +1293,8 @@ def run(
     from drillsim.store import RunStore, StoreError
     from drillsim.warmup import cold_kernels, warm_up
 
+    if summary_json is not None:  # said before the run, not after hours of it
+        _output_file(summary_json, "--summary-json")
     if resume is not None:
         try:
             rs = RunStore(store, create=False)
@@ -1412,7 +1475,8 @@ def run(
     if exports:
         console.print(f"log, survey and report in {summ['outputs']}")
     if summary_json is not None:
-        summary_json.write_text(json.dumps(summ, indent=2))
+        with _writing(summary_json):  # the run is in the store whatever happens here
+            summary_json.write_text(json.dumps(summ, indent=2))
 
 
 _LOOPBACK = ("127.0.0.1", "localhost", "::1")
@@ -1915,6 +1979,8 @@ def export(
         )
     if unit_set not in UNIT_SETS:
         raise typer.BadParameter(f"{unit_set!r}; use {', '.join(UNIT_SETS)}", param_hint="--units")
+    if output is not None and fmt != "witsml":  # witsml's output is a folder, made by it
+        _output_file(output, "--output")
     rs = _open_run(store, run_id)
     suffix = {"csv": "csv", "parquet": "parquet", "las": "las", "las-depth": "las"}.get(fmt, "csv")
     name = {"survey": "survey", "las-depth": "log-depth"}.get(fmt, "log") + f".{suffix}"
@@ -1923,22 +1989,28 @@ def export(
         from drillsim.io.witsml_export import export_witsml
 
         out = output or _run_folder(store, run_id) / "witsml"
-        files = export_witsml(rs, run_id, out)
-        rs.close()
+        try:
+            with _writing(out):
+                files = export_witsml(rs, run_id, out)
+        finally:
+            rs.close()
         console.print(f"wrote {len(files)} WITSML 1.4.1.1 documents in {out}")
         return
-    if fmt == "survey":
-        df = definitive_survey(rs, run_id)
-        with out.open("w") as fh:
-            info = rs.run(run_id)
-            fh.write(
-                f"# definitive survey, run {run_id} ({info['scenario']}), minimum "
-                "curvature, extrapolated to the bit\n"
-            )
-            df.to_csv(fh, index=False, float_format="%.3f")
-    else:
-        export_log(rs, run_id, fmt, out, unit_set, names)
-    rs.close()
+    try:
+        with _writing(out):
+            if fmt == "survey":
+                df = definitive_survey(rs, run_id)
+                with out.open("w") as fh:
+                    info = rs.run(run_id)
+                    fh.write(
+                        f"# definitive survey, run {run_id} ({info['scenario']}), minimum "
+                        "curvature, extrapolated to the bit\n"
+                    )
+                    df.to_csv(fh, index=False, float_format="%.3f")
+            else:
+                export_log(rs, run_id, fmt, out, unit_set, names)
+    finally:
+        rs.close()
     console.print(f"wrote {out}")
 
 
@@ -1953,9 +2025,15 @@ def report(
     """Write the self-contained HTML end-of-well report of a run."""
     from drillsim.report import write_report
 
+    if output is not None:
+        _output_file(output, "--output")
     rs = _open_run(store, run_id)
-    out = write_report(rs, run_id, output or _run_folder(store, run_id) / "report.html")
-    rs.close()
+    out = output or _run_folder(store, run_id) / "report.html"
+    try:
+        with _writing(out):
+            out = write_report(rs, run_id, out)
+    finally:
+        rs.close()
     console.print(f"wrote {out}")
 
 

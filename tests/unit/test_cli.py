@@ -395,3 +395,67 @@ def test_version_names_drillsim_and_what_it_runs_on():
     # the option runs before any command, and a command still runs without it
     assert runner.invoke(app, ["--version", "convert", "1 in", "mm"]).output == res.output
     assert "25.4 mm" in runner.invoke(app, ["convert", "1 in", "mm"]).output
+
+
+def test_an_output_in_a_missing_folder_is_written_there(tmp_path):
+    # as the folder outputs (calibrate, replay) already were; a PNG into a new folder once
+    # ended in matplotlib's FileNotFoundError traceback
+    plot = tmp_path / "new" / "sub" / "loads.png"
+    res = runner.invoke(app, ["loads", "short", "--plot", str(plot)])
+    assert res.exit_code == 0, res.output
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_an_output_that_is_a_folder_or_cannot_be_made_is_a_usage_error(tmp_path):
+    a_file = tmp_path / "a_file.txt"
+    a_file.write_text("x")
+    for args, option, said in (
+        (["sss-map", "short", "-o", str(tmp_path)], "--output", "is a folder"),
+        (["drill-off", "short", "-o", str(a_file / "x.png")], "--output", "cannot be made"),
+        (["loads", "short", "--plot", str(a_file / "x.png")], "--plot", "cannot be made"),
+    ):
+        res = runner.invoke(app, args)
+        words = _words(res.output)
+        assert res.exit_code == 2, (args, res.output)
+        assert option in words and said in words, (args, words)
+        assert "Traceback" not in res.output
+
+
+def test_run_refuses_a_summary_path_it_cannot_write_before_drilling(tmp_path):
+    a_file = tmp_path / "a_file.txt"
+    a_file.write_text("x")
+    store = tmp_path / "store"
+    res = runner.invoke(
+        app,
+        ["run", "short", "--store", str(store), "--summary-json", str(a_file / "s.json")],
+    )
+    assert res.exit_code == 2 and "--summary-json" in _words(res.output)
+    # refused before the run: no run was recorded (no store was even made)
+    assert not (store / "drillsim.sqlite").exists()
+
+
+def test_a_write_that_fails_says_so_with_its_path(tmp_path, monkeypatch, short_55m):
+    import errno
+
+    import yaml
+
+    import drillsim.report
+
+    well = tmp_path / "short-55m.yaml"
+    well.write_text(yaml.safe_dump(short_55m))
+    store = tmp_path / "store"
+    assert (
+        runner.invoke(app, ["run", str(well), "--store", str(store), "--no-exports"]).exit_code == 0
+    )
+
+    def full_disk(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    # a disk that fills while the report is written (the store's own faults: test_store_faults)
+    monkeypatch.setattr(drillsim.report, "write_report", full_disk)
+    out = tmp_path / "r.html"
+    res = runner.invoke(app, ["report", "1", "--store", str(store), "-o", str(out)])
+    words = _words(res.output)
+    assert res.exit_code == 1, res.output
+    assert f"could not write {out}" in words and "No space left on device" in words
+    assert "Traceback" not in res.output

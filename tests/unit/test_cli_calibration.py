@@ -1,5 +1,7 @@
 """drillsim calibrate and drillsim replay: outputs written, user mistakes a clear error."""
 
+import re
+
 import numpy as np
 from typer.testing import CliRunner
 
@@ -56,3 +58,17 @@ def test_bad_map_is_a_usage_error(tmp_path):
         app, ["calibrate", str(log), "--scenario", "short", "--map", "HKLD:hookload"]
     )
     assert res.exit_code == 2 and "COLUMN=channel" in res.output
+
+
+def test_an_output_folder_where_a_file_stands_is_refused_before_the_work(tmp_path):
+    # once the calibration ran, then failed making its folder with FileExistsError's traceback
+    log = _depth_log(tmp_path / "log.csv")
+    a_file = tmp_path / "results.txt"
+    a_file.write_text("x")
+    for command, out in (("calibrate", a_file), ("replay", a_file / "sub")):
+        res = CliRunner().invoke(app, [command, str(log), "--scenario", "short", "-o", str(out)])
+        words = " ".join(re.sub("[\u2500-\u257f]", " ", res.output).split())  # no box lines
+        assert res.exit_code == 2, (command, res.output)
+        assert "--output" in words and "is a file, not a folder" in words
+        assert "Traceback" not in res.output
+    assert a_file.read_text() == "x"  # left as it was
