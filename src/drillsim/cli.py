@@ -71,6 +71,7 @@ def _output_file(path: Path, option: str) -> Path:
     folder or its folder cannot be made."""
     if path.is_dir():
         raise typer.BadParameter(f"{str(path)!r} is a folder; give a file name", param_hint=option)
+    _output_folder(path.parent, option, shown=path)  # a file on the way is named as such
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -80,15 +81,18 @@ def _output_file(path: Path, option: str) -> Path:
     return path
 
 
-def _output_folder(path: Path, option: str) -> Path:
+def _output_folder(path: Path, option: str, shown: Path | None = None) -> Path:
     """A folder a command is asked to write into, checked before the work (and made after
     it, so that a command refused for its input leaves none): a usage error naming the option
-    where a file stands there, or stands on its way."""
+    where a file stands there, or stands on its way. ``shown``: the path the user gave, if
+    not this folder (a file's)."""
+    shown = path if shown is None else shown
     for part in (path, *path.parents):
         if part.exists():
             if not part.is_dir():
+                where = "" if part == shown else f"{str(shown)!r}: "
                 raise typer.BadParameter(
-                    f"{str(path)!r}: {str(part)!r} is a file, not a folder", param_hint=option
+                    f"{where}{str(part)!r} is a file, not a folder", param_hint=option
                 )
             break
     return path

@@ -411,8 +411,8 @@ def test_an_output_that_is_a_folder_or_cannot_be_made_is_a_usage_error(tmp_path)
     a_file.write_text("x")
     for args, option, said in (
         (["sss-map", "short", "-o", str(tmp_path)], "--output", "is a folder"),
-        (["drill-off", "short", "-o", str(a_file / "x.png")], "--output", "cannot be made"),
-        (["loads", "short", "--plot", str(a_file / "x.png")], "--plot", "cannot be made"),
+        (["drill-off", "short", "-o", str(a_file / "x.png")], "--output", "is a file, not a"),
+        (["loads", "short", "--plot", str(a_file / "x" / "y.png")], "--plot", "is a file, not"),
     ):
         res = runner.invoke(app, args)
         words = _words(res.output)
