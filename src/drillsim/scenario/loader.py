@@ -175,11 +175,19 @@ def load_scenario(source) -> Scenario:
                         )
                     ],
                 )
+            if path.is_dir():
+                raise ScenarioError(
+                    str(path), [("(file)", "is a folder, not a scenario file (YAML or JSON)")]
+                )
             try:
                 text = path.read_text(encoding="utf-8")
                 data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
             except (yaml.YAMLError, json.JSONDecodeError, UnicodeDecodeError) as exc:
                 raise ScenarioError(str(path), [("(file)", f"cannot be read: {exc}")]) from None
+            except OSError as exc:  # no permission, a device, a file gone since
+                raise ScenarioError(
+                    str(path), [("(file)", f"cannot be read: {exc.strerror or exc}")]
+                ) from None
             label = str(path)
         if not isinstance(data, dict):
             raise ScenarioError(label, [("(file)", "must hold a mapping of scenario fields")])

@@ -85,6 +85,29 @@ def test_unknown_fields_and_files():
         load_scenario("nowhere.yaml")
 
 
+def test_a_folder_or_an_unreadable_path_is_a_scenario_error(tmp_path, monkeypatch):
+    # a folder given as the scenario once escaped as IsADirectoryError's traceback
+    with pytest.raises(ScenarioError, match="is a folder, not a scenario file"):
+        load_scenario(tmp_path)
+    res = runner.invoke(app, ["run", str(tmp_path), "--store", str(tmp_path / "store")])
+    assert res.exit_code == 2 and "is a folder" in res.output and "Traceback" not in res.output
+    assert not (tmp_path / "store").exists()  # refused before anything is written
+    # a file the user may not read (mode 000 for another user; root reads anything, so the
+    # refusal is the system's, stood in for here): the loader's error with the system's reason
+    import errno
+    from pathlib import Path
+
+    a_file = tmp_path / "a.yaml"
+    a_file.write_text("version: 1\n")
+
+    def refused(self, *args, **kwargs):
+        raise PermissionError(errno.EACCES, "Permission denied", str(self))
+
+    monkeypatch.setattr(Path, "read_text", refused)
+    with pytest.raises(ScenarioError, match="cannot be read: Permission denied"):
+        load_scenario(a_file)
+
+
 def test_json_schema_describes_units():
     schema = scenario_json_schema()
     text = json.dumps(schema)
