@@ -45,7 +45,7 @@ import pandas as pd
 import yaml
 
 from drillsim import units
-from drillsim.scenario import load_scenario, scenario_yaml
+from drillsim.scenario import builtin_names, load_scenario, scenario_yaml
 
 __all__ = ["SweepSpec", "load_spec", "plan_runs", "read_results", "run_one", "run_sweep"]
 
@@ -71,16 +71,41 @@ class SweepError(ValueError):
     """A sweep spec or output folder that cannot be used; the message names the field."""
 
 
+def _is_folder(path) -> bool:
+    """``path`` names an existing folder (False for YAML text, however long)."""
+    try:
+        return Path(path).is_dir()
+    except (OSError, ValueError):  # a name too long for the system, a NUL in YAML text
+        return False
+
+
+def _read_yaml(path: Path, what: str):
+    """A YAML file's data; a :class:`SweepError` naming the file where it cannot be read."""
+    try:
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise SweepError(f"the {what} {str(path)!r} cannot be read: {exc}") from None
+    except OSError as exc:
+        raise SweepError(
+            f"the {what} {str(path)!r} cannot be read: {exc.strerror or exc}"
+        ) from None
+
+
 def load_spec(spec) -> SweepSpec:
     """Read and check a sweep spec: a YAML file, YAML text or a dict."""
     source = None
+    if isinstance(spec, (str, Path)) and _is_folder(spec):
+        raise SweepError(f"{str(spec)!r} is a folder; give the sweep spec's YAML file")
     if isinstance(spec, (str, Path)) and Path(spec).suffix in (".yaml", ".yml"):
         source = Path(spec)
         if not source.is_file():
             raise SweepError(f"no sweep spec {str(spec)!r}")
-        data = yaml.safe_load(source.read_text())
+        data = _read_yaml(source, "sweep spec")
     elif isinstance(spec, str):
-        data = yaml.safe_load(spec)
+        try:
+            data = yaml.safe_load(spec)
+        except yaml.YAMLError as exc:
+            raise SweepError(f"the sweep spec is not YAML: {exc}") from None
     else:
         data = spec
     if not isinstance(data, dict):
@@ -97,8 +122,18 @@ def load_spec(spec) -> SweepSpec:
     if unknown:
         raise SweepError(f"unknown sweep field(s) {sorted(unknown)}")
     scenario = data.get("scenario", "short")
-    if isinstance(scenario, str) and scenario.endswith((".yaml", ".yml")) and source is not None:
-        scenario = (source.parent / scenario).resolve()
+    if not isinstance(scenario, str | Path):
+        raise SweepError(f"scenario must be a built-in name or a .yaml file, got {scenario!r}")
+    if isinstance(scenario, Path) or scenario.endswith((".yaml", ".yml")):
+        # a file's path: beside the spec's own file, or as given (from the working folder)
+        scenario = (source.parent / scenario if source is not None else Path(scenario)).resolve()
+        if not scenario.is_file():
+            raise SweepError(f"scenario: no file {str(scenario)!r}")
+    elif scenario not in builtin_names():
+        raise SweepError(
+            f"scenario: {scenario!r} is not a built-in scenario ({', '.join(builtin_names())}) "
+            "or a .yaml file"
+        )
     driller = data.get("driller", "auto")
     if driller not in ("auto", "roadmap"):
         raise SweepError(f"driller must be 'auto' or 'roadmap', got {driller!r}")
@@ -207,7 +242,7 @@ def plan_runs(spec: SweepSpec) -> list[dict]:
 def _base_data(scenario) -> dict:
     """The base scenario's data, a fresh copy: a file's or a built-in's YAML."""
     if isinstance(scenario, Path):
-        return yaml.safe_load(scenario.read_text())
+        return _read_yaml(scenario, "sweep's scenario")
     return yaml.safe_load(scenario_yaml(scenario))
 
 

@@ -60,11 +60,41 @@ def test_plan_is_the_grid_times_the_draws_and_follows_the_seed():
         ({"driller": "manual"}, "driller"),
         ({"samples": 0}, "samples"),
         ({"colour": "red"}, "unknown sweep field"),
+        # once a ScenarioError traceback from the CLI when the runs were made
+        ({"scenario": "nosuch"}, r"'nosuch' is not a built-in scenario \(bent-motor"),
+        ({"scenario": "nowhere/missing.yaml"}, r"scenario: no file '.*missing\.yaml'"),
+        ({"scenario": ["short"]}, "scenario must be a built-in name or a .yaml file"),
     ],
 )
 def test_bad_specs_are_refused_naming_the_field(edit, message):
     with pytest.raises(SweepError, match=message):
         load_spec({**SPEC, **edit})
+
+
+def test_a_spec_that_cannot_be_read_is_a_sweep_error_naming_it(tmp_path):
+    # a binary file once escaped as UnicodeDecodeError's traceback, and a folder was read as
+    # the YAML text of its own name ("a sweep spec is a mapping")
+    junk = tmp_path / "junk.yaml"
+    junk.write_bytes(bytes(range(128, 256)) * 4)
+    with pytest.raises(SweepError, match=r"'.*junk\.yaml' cannot be read"):
+        load_spec(junk)
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("parameters: [1, 2\n")
+    with pytest.raises(SweepError, match=r"broken\.yaml' cannot be read"):
+        load_spec(broken)
+    with pytest.raises(SweepError, match="is a folder"):
+        load_spec(tmp_path)
+    with pytest.raises(SweepError, match="not YAML"):
+        load_spec("parameters: [1, 2")
+    # YAML text longer than a file name may be is still read as YAML, not as a path
+    long = yaml.safe_dump({**SPEC, "name": "x" * 5000})
+    assert load_spec(long).name == "x" * 5000
+    # the base scenario's file, read when the runs are made
+    bad_base = tmp_path / "base.yaml"
+    bad_base.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(SweepError, match=r"scenario '.*base\.yaml' cannot be read"):
+        spec = load_spec({**SPEC, "scenario": str(bad_base)})
+        run_scenarios(spec, plan_runs(spec))
 
 
 def test_a_run_outside_the_schema_is_refused_before_anything_runs(tmp_path):
