@@ -99,3 +99,54 @@ def test_hydraulics_fuzz(flow, rop, margin):
             app, ["hydraulics", "short", "--flow", flow, "--rop", rop, "--margin", margin]
         )
     )
+
+
+# -- paths ---------------------------------------------------------------------------------------
+#: What a person may give where a file goes: a folder, bytes that are no text, an empty file, a
+#: name that does not exist, a name under a file.
+BAD_PATHS = ("folder", "junk.yaml", "empty.yaml", "missing.yaml", "a_file/x.yaml", "junk.csv")
+
+#: Every command reading a path the user names ({p}); the other arguments are good ones.
+PATH_COMMANDS = (
+    ["run", "{p}", "--store", "store", "--no-exports"],
+    ["scenario", "validate", "{p}"],
+    ["analyse", "{p}"],
+    ["loads", "{p}"],
+    ["bit", "{p}"],
+    ["hydraulics", "{p}"],
+    ["sss-map", "{p}", "-o", "map.png", "--points", "3"],
+    ["drill-off", "{p}", "-o", "off.png"],
+    ["survey", "{p}"],
+    ["calibrate", "{p}", "--scenario", "short", "-o", "cal"],
+    ["calibrate", "log.csv", "--scenario", "{p}", "-o", "cal"],
+    ["calibrate", "log.csv", "--scenario", "short", "--survey", "{p}", "-o", "cal"],
+    ["replay", "{p}", "--scenario", "short", "-o", "rep"],
+    ["sweep", "{p}", "-o", "sweep"],
+    ["sweep", "report", "{p}"],
+    ["scenario", "from-witsml", "{p}"],
+    ["runs", "--store", "{p}"],
+    ["export", "1", "--store", "{p}"],
+    ["report", "1", "--store", "{p}"],
+)
+
+
+def test_a_bad_path_is_an_error_exit_never_a_traceback(tmp_path, monkeypatch):
+    # once: a folder as the scenario (IsADirectoryError), a binary sweep spec
+    # (UnicodeDecodeError), an unknown sweep scenario (ScenarioError) escaped as tracebacks
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "junk.yaml").write_bytes(bytes(range(128, 256)) * 8)
+    (tmp_path / "junk.csv").write_bytes(bytes(range(128, 256)) * 8)
+    (tmp_path / "empty.yaml").write_text("")
+    (tmp_path / "a_file").write_text("x")
+    rows = ["DEPT,HKLD,SWOB,TQA,RPM,SPPA,TFLO,ROP", "m,kN,kN,kN.m,rpm,kPa,L/min,m/h"]
+    rows += [f"{1205 + 2 * i},560,80,6.5,150,14000,2200,25" for i in range(60)]
+    (tmp_path / "log.csv").write_text("\n".join(rows) + "\n")  # a good log beside a bad path
+    for command in PATH_COMMANDS:
+        for path in BAD_PATHS:
+            args = [a.replace("{p}", path) for a in command]
+            res = runner.invoke(app, args)
+            # an error exit (1: refused after reading, 2: a usage error) with a message
+            assert res.exit_code in (1, 2), (args, res.exit_code, res.output)
+            assert isinstance(res.exception, SystemExit), (args, repr(res.exception))
+            assert res.output.strip(), args
