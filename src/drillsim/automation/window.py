@@ -59,7 +59,7 @@ def predicted_rpm_floor(
     mu : float
         Kinetic bit-rock friction coefficient [-] (``3 TOB / (D WOB)``).
     wob : array_like
-        WOB grid [N], increasing.
+        WOB grid [N], increasing, >= 0 (at 0 every speed is safe: no bit torque).
     rpm : array_like
         RPM grid [rev/min], increasing.
     threshold : float
@@ -70,11 +70,19 @@ def predicted_rpm_floor(
     model = lumped_model(string, bit_depth, 12)
     wob = np.asarray(wob, dtype=float)
     rpm = np.asarray(rpm, dtype=float)
-    # the grid's points are independent runs: in threads, each as a serial call computes it
+    if not (wob >= 0.0).all():  # NaN fails too
+        raise ValueError(f"wob must be a grid of WOBs >= 0 N, got {wob.tolist()}")
+    # the grid's points are independent runs: in threads, each as a serial call computes it.
+    # With no weight on the bit there is no bit torque to stick: severity 0 at every speed, as
+    # the plant's (a window whose box reaches down to no WOB, under a light roadmap WOB)
+    loaded = wob > 0.0
     laws = [
-        BitRockFriction(w, bit_diameter, mu * static_ratio, mu, NOMINAL_STRIBECK_RPM) for w in wob
+        BitRockFriction(w, bit_diameter, mu * static_ratio, mu, NOMINAL_STRIBECK_RPM)
+        for w in wob[loaded]
     ]
-    sss = severity_grid(model, laws, rpm)
+    sss = np.zeros((wob.size, rpm.size))
+    if laws:
+        sss[loaded] = severity_grid(model, laws, rpm)
     floor = np.full(wob.size, np.inf)
     for i in range(wob.size):
         safe = sss[i] < threshold

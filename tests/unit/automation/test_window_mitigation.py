@@ -4,13 +4,15 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 
 from drillsim.automation import AutoDriller, MitigationManager, OperatingWindow, predicted_rpm_floor
 from drillsim.automation.detection import DysfunctionDetector, StickSlipMonitor
 from drillsim.automation.window import floor_kernel, project_kernel
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 from drillsim.interface import Measurements, RigState
-from drillsim.scenario import load_scenario
+from drillsim.runner import make_runner
+from drillsim.scenario import load_scenario, scenario_yaml
 from drillsim.scenario.schema import AutomationSpec
 from drillsim.wells.default import default_well
 
@@ -69,6 +71,32 @@ def test_predicted_floor_is_the_whole_grids_floor():
         above = [j for j in range(rpm.size) if safe[i, j:].all()]
         assert floor[i] == (rpm[above[0]] if above else np.inf)
     assert np.isfinite(floor).any() and (floor > rpm[0]).any()  # a floor inside the grid
+
+
+def test_a_grid_from_no_wob_has_every_speed_safe_there(tmp_path):
+    # a light roadmap WOB (0.5 t) lets the search box reach down to 0 N, and the grid's first
+    # point once raised "wob must be in (0, inf) N" and ended the run at t = 191 s
+    well = default_well()
+    rpm = np.array([30.0, 90.0, 150.0])
+    loaded = np.array([80e3, 200e3])
+    floor = predicted_rpm_floor(
+        well.string, 2500.0, well.bit_diameter, 0.72, np.r_[0.0, loaded], rpm
+    )
+    # no bit torque, no stick-slip: the lowest grid speed, as the plant's severity of 0 N is 0
+    assert floor[0] == rpm[0]
+    # the loaded points as a grid without the empty one gives them
+    alone = predicted_rpm_floor(well.string, 2500.0, well.bit_diameter, 0.72, loaded, rpm)
+    np.testing.assert_array_equal(floor[1:], alone)
+    with pytest.raises(ValueError, match="wob must be a grid of WOBs >= 0 N"):
+        predicted_rpm_floor(well.string, 2500.0, well.bit_diameter, 0.72, [-1.0, 1e3], rpm)
+    # and the run that failed goes on past the moment it stopped
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0]["wob"] = "0.5 t"
+    runner = make_runner(load_scenario(data), tmp_path, driller="auto")
+    runner.start()
+    while runner.simulator.t < 400.0:
+        runner.step()
+    assert runner.simulator.hole_depth > 1200.0  # drilling below the shoe
 
 
 def random_window(rng) -> OperatingWindow:
