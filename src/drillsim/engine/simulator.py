@@ -174,13 +174,15 @@ class HoleModels:
 
 def _channels_read(rotating: bool, flowing: bool, pumps_on: bool) -> tuple[str, ...]:
     """The sensors a step reads, in the order it reads them: every reading with the top
-    drive turning, the flow channels with flow, the standpipe and the MWD with the pumps on
-    (the MWD's pulses need them: its inclination, azimuth, toolface and bit speed, one
+    drive turning, the standpipe and the flow channels with flow, the MWD with the pumps
+    giving it the flow its pulses need (its inclination, azimuth, toolface and bit speed, one
     :class:`~drillsim.engine.sensors.SensorGroup`)."""
     return (
         "hookload",
         *(("torque", "rpm") if rotating else ()),
-        *(("spp",) if pumps_on else ()),
+        # the standpipe's transducer reads whatever pressure a flow makes, however small; it
+        # once read only above the MWD's minimum flow, and showed 0 under a 200 L/min flow
+        *(("spp",) if flowing else ()),
         *(("flow_in", "flow_out") if flowing else ()),
         "block",
         *(("mwd",) if pumps_on else ()),
@@ -937,7 +939,7 @@ class Simulator:
                 max(s["torque"].read(t, surface_torque, draws), 0.0) if turning else 0.0
             ),
             surface_rpm=max(s["rpm"].read(t, rpm, draws), 0.0) if turning else 0.0,
-            spp=s["spp"].read(t, spp_true, draws) if pumps_on else 0.0,
+            spp=s["spp"].read(t, spp_true, draws) if flow > 0 else 0.0,
             flow_in=max(s["flow_in"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             flow_out=max(s["flow_out"].read(t, flow, draws), 0.0) if flow > 0 else 0.0,
             block_position=s["block"].read(t, self._block_position(), draws),

@@ -625,3 +625,19 @@ def test_the_stall_distance_is_the_one_stated_where_users_read_it():
         ("simulation.stall_time", SimulationSpec.model_fields["stall_time"].description),
     ):
         assert said in " ".join(text.split()), where
+
+
+def test_the_standpipe_reads_a_flow_below_the_mwds_minimum():
+    # 300 L/min: under the 600 L/min the MWD's pulses need, over none. The standpipe's
+    # transducer reads the pressure the flow makes (it once read 0 there, beside a flow-in of
+    # 300 L/min); the MWD sends nothing
+    sim = Simulator("short")
+    sim.reset()
+    for _ in range(20):
+        m = sim.step(Setpoints(flow_rate=0.005, on_bottom=False))
+    true_spp = sim.truth["spp"]
+    noise = sim.scenario.sensors.spp.noise
+    assert true_spp > 0.0 and m.flow_in > 0.0
+    # the reading is the truth plus its white noise: within 5 standard deviations
+    assert abs(m.spp - true_spp) < 5.0 * noise
+    assert math.isnan(m.mwd_inc) and math.isnan(m.mwd_toolface)
