@@ -100,7 +100,6 @@ DRILL_OFF_TIME = 20.0
 #: Flow requests are capped here, before the pumps' own limits [m^3/s]: the largest flow a
 #: circulating system is solved at.
 _MAX_FLOW_REQUEST = MAX_FLOW_RATE
-_PUMPS_ON = 0.01  # MWD pulses need at least this flow [m^3/s]
 #: New hole that counts as progress for ``simulation.stall_time`` [m]: more than the block
 #: and the string's stretch move the bit without drilling.
 STALL_PROGRESS = 0.5
@@ -294,6 +293,7 @@ class Simulator:
 
         #: standard normal draws a step's readings take, by which channels it reads
         self._noise_draws: dict[tuple[bool, bool, bool], int] = {}
+        self._mwd_min_flow = s.mwd_min_flow  # [m^3/s]
         self.sensors = {
             "hookload": sensor(s.hookload),
             "torque": sensor(s.torque),
@@ -916,7 +916,7 @@ class Simulator:
         )
         s = self.sensors
         t = self.t
-        pumps_on = flow > _PUMPS_ON
+        pumps_on = flow >= self._mwd_min_flow  # the MWD's pulses have the flow they need
         # the noise of every channel read this step in one draw of the run's generator, taken
         # by the readings in the order they are read (the numbers a draw each would give)
         turning = rpm > 0 or st.stalled  # a stalled drive's torque and speed are read

@@ -502,6 +502,9 @@ class SensorsSpec(_Model):
     inc_noise: Angle = Field(0.1, ge=0.0, le=5.0)
     azi_noise: Angle = Field(0.3, ge=0.0, le=10.0)
     survey_interval: Length = Field(28.5, gt=0.0, le=100.0)
+    #: the least flow the MWD's mud pulses need to send its readings (600 L/min, 158 gpm: a
+    #: 6 3/4 in tool's); below it the MWD is silent. The roadmap's flow may not be under it
+    mwd_min_flow: FlowRate = Field(0.01, gt=0.0, le=0.1)
 
 
 class RoadmapStep(_Model):
@@ -708,11 +711,21 @@ class Scenario(_Model):
                 f"e.g. '1000 klbf'"
             )
         pumps = self.rig.pumps.max_flow
+        mwd = self.sensors.mwd_min_flow
         for i, r in enumerate(self.roadmap):
             if r.flow_rate > pumps * (1.0 + 1e-9):
                 raise ValueError(
                     f"roadmap[{i}].flow_rate ({r.flow_rate * 60e3:,.0f} L/min) is above the "
                     f"pumps' rating rig.pumps.max_flow ({pumps * 60e3:,.0f} L/min)"
+                )
+            if r.flow_rate < mwd * (1.0 - 1e-9):
+                # the well would be drilled blind: no survey, toolface or bit speed reaches
+                # the surface (a mistyped "200 L/min" for 2,000 once drilled at 0.4 m/h so)
+                raise ValueError(
+                    f"roadmap[{i}].flow_rate ({r.flow_rate * 60e3:,.0f} L/min) is below the "
+                    f"{mwd * 60e3:,.0f} L/min the MWD's mud pulses need "
+                    "(sensors.mwd_min_flow): the well would be drilled without surveys, "
+                    "toolface or bit speed"
                 )
         if not self.mud.allow_outside_window:
             # the formations the well crosses: those whose top is above its deepest target

@@ -641,3 +641,21 @@ def test_the_standpipe_reads_a_flow_below_the_mwds_minimum():
     # the reading is the truth plus its white noise: within 5 standard deviations
     assert abs(m.spp - true_spp) < 5.0 * noise
     assert math.isnan(m.mwd_inc) and math.isnan(m.mwd_toolface)
+
+
+def test_the_mwd_pulses_from_the_scenarios_minimum_flow():
+    # sensors.mwd_min_flow, 600 L/min by default: at 300 L/min a slim MWD rated for 150 L/min
+    # sends its readings, the default one does not
+    import yaml
+
+    from drillsim.scenario import load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["sensors"] = {**data.get("sensors", {}), "mwd_min_flow": "150 L/min"}
+    last = {}
+    for name, sim in (("slim", Simulator(load_scenario(data))), ("default", Simulator("short"))):
+        sim.reset()
+        for _ in range(40):  # past the MWD's 20 s delay
+            last[name] = sim.step(Setpoints(flow_rate=0.005, on_bottom=False))
+    assert math.isfinite(last["slim"].mwd_inc) and math.isfinite(last["slim"].mwd_toolface)
+    assert math.isnan(last["default"].mwd_inc)

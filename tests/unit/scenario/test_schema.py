@@ -341,6 +341,20 @@ def test_a_quantity_out_of_range_is_quoted_as_written_beside_its_si_value():
     assert dict(info.value.errors)["well.kickoff_md"].endswith("(got 20000.0 m)")
 
 
+def test_a_roadmap_flow_the_mwd_cannot_pulse_with_is_refused():
+    # a mistyped "200 L/min" for 2,000 drilled without surveys at 0.4 m/h, saying nothing
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["roadmap"][0]["flow_rate"] = "200 L/min"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    said = str(info.value)
+    assert "roadmap[0].flow_rate (200 L/min) is below the 600 L/min" in said
+    assert "sensors.mwd_min_flow" in said
+    # an MWD that pulses with less takes it (a slim tool's 150 L/min)
+    data["sensors"] = {**data.get("sensors", {}), "mwd_min_flow": "150 L/min"}
+    assert load_scenario(data).sensors.mwd_min_flow == pytest.approx(150.0 / 60e3)
+
+
 def test_an_optional_quantity_out_of_range_names_its_unit():
     # rop_max is optional (Rop | None): its unit had been left out of the range error
     data = yaml.safe_load(scenario_yaml("short"))

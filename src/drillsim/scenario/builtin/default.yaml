@@ -45,6 +45,7 @@ roadmap:   # the driller's parameters by depth: the nominal pair, and the limits
   - {from_md: 2700 m, wob: 17 t, rpm: 160, flow_rate: 2100 L/min, wob_min: 8 t, wob_max: 24 t, rpm_min: 80, rpm_max: 190, rop_max: 70 m/h}
 sensors:
   mwd_bit_to_sensor: 12 m
+  mwd_min_flow: 600 L/min   # the least flow the MWD's mud pulses need (the roadmap's may not be under it)
   survey_interval: 28.5 m
 simulation:
   dt: 1 s
