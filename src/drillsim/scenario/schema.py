@@ -19,6 +19,7 @@ from pydantic import (
     Field,
     ValidationInfo,
     WithJsonSchema,
+    create_model,
     field_validator,
     model_validator,
 )
@@ -489,14 +490,42 @@ class ChannelNoise(_Model):
     delay: Time = Field(0.0, ge=0.0, le=600.0)
 
 
+def _channel(name: str, kind: str, reading: str) -> type[ChannelNoise]:
+    """A channel's noise and bias in its own quantity: SI numbers, or strings with a unit
+    ("5 kN", "50 psi"), as every other field of a scenario. ``name`` is the class's name in
+    this module (a scenario is pickled with a run's checkpoints)."""
+    quantity = _quantity(kind, reading)
+    return create_model(
+        name,
+        __base__=ChannelNoise,
+        __module__=__name__,
+        noise=(quantity, Field(0.0, ge=0.0, description="standard deviation of the reading")),
+        bias=(quantity, Field(0.0, description="constant offset of the reading")),
+    )
+
+
+HookloadNoise = _channel("HookloadNoise", "force", "hookload")
+TorqueNoise = _channel("TorqueNoise", "torque", "surface torque")
+RpmNoise = _channel("RpmNoise", "rotary_speed", "surface rpm")
+SppNoise = _channel("SppNoise", "pressure", "standpipe pressure")
+FlowNoise = _channel("FlowNoise", "flow_rate", "flow")
+BlockNoise = _channel("BlockNoise", "length", "block position")
+
+
 class SensorsSpec(_Model):
-    rate: float = Field(1.0, gt=0.0, le=100.0, description="log rate [Hz]")
-    hookload: ChannelNoise = ChannelNoise(noise=2e3)
-    torque: ChannelNoise = ChannelNoise(noise=150.0)
-    rpm: ChannelNoise = ChannelNoise(noise=0.5)
-    spp: ChannelNoise = ChannelNoise(noise=2e4)
-    flow: ChannelNoise = ChannelNoise(noise=2e-4)
-    block_position: ChannelNoise = ChannelNoise(noise=0.005)
+    rate: float = Field(
+        1.0,
+        gt=0.0,
+        le=100.0,
+        description="log rate [Hz]: a whole number of simulation.dt steps a row; if not "
+        "given, 1 Hz (every step when a step is longer)",
+    )
+    hookload: HookloadNoise = HookloadNoise(noise=2e3)
+    torque: TorqueNoise = TorqueNoise(noise=150.0)
+    rpm: RpmNoise = RpmNoise(noise=0.5)
+    spp: SppNoise = SppNoise(noise=2e4)
+    flow: FlowNoise = FlowNoise(noise=2e-4)
+    block_position: BlockNoise = BlockNoise(noise=0.005)
     mwd_bit_to_sensor: Length = Field(12.0, ge=0.0, le=100.0)
     mwd_delay: Time = Field(20.0, ge=0.0, le=600.0)
     inc_noise: Angle = Field(0.1, ge=0.0, le=5.0)
@@ -709,6 +738,18 @@ class Scenario(_Model):
                 f"cannot hold the string: it weighs {hanging / 1e3:,.0f} kN hanging in the "
                 f"{self.mud.density / 1000:.2f} sg mud -- a bare number is N: write the unit, "
                 f"e.g. '1000 klbf'"
+            )
+        # the log is written every whole number of physics steps: a rate over the step's, or
+        # one whose period falls between steps, would be logged at another rate without a word
+        # (a rate left at its default is about 1 Hz: every step when a step is longer)
+        steps = 1.0 / (self.sensors.rate * self.simulation.dt)
+        given = "rate" in self.sensors.model_fields_set
+        if given and (steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-4 * steps):
+            dt = self.simulation.dt
+            raise ValueError(
+                f"sensors.rate ({self.sensors.rate:g} Hz) gives a log period of {steps:.4g} "
+                f"physics steps of simulation.dt ({dt:g} s): it must be a whole number of "
+                f"them, 1 or more (e.g. {1.0 / dt:g} Hz, {0.5 / dt:g} Hz, {0.1 / dt:g} Hz)"
             )
         pumps = self.rig.pumps.max_flow
         mwd = self.sensors.mwd_min_flow

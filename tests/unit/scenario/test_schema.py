@@ -355,6 +355,56 @@ def test_a_roadmap_flow_the_mwd_cannot_pulse_with_is_refused():
     assert load_scenario(data).sensors.mwd_min_flow == pytest.approx(150.0 / 60e3)
 
 
+def test_a_sensors_noise_and_bias_take_units():
+    # "5 kN" of hookload noise was refused as "unable to parse string as a number"; each
+    # channel reads its own quantity, converted to SI like every other field
+    import pickle
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["sensors"] = {
+        "hookload": {"noise": "5 kN", "bias": "-1 klbf"},
+        "spp": {"noise": "50 psi"},
+        "torque": {"noise": "100 ft*lbf"},
+        "flow": {"noise": "2 gpm"},
+        "block_position": {"noise": "1 cm"},
+        "rpm": {"noise": 1.5},
+    }
+    sc = load_scenario(data)
+    s = sc.sensors
+    # expected values from the units' definitions: 1 lbf = 4.4482216152605 N, 1 psi =
+    # 6894.757293168 Pa, 1 ft = 0.3048 m, 1 gal = 3.785411784 L
+    assert s.hookload.noise == 5000.0
+    assert s.hookload.bias == pytest.approx(-4448.2216152605, rel=1e-12)
+    assert s.spp.noise == pytest.approx(50 * 6894.757293168, rel=1e-12)
+    assert s.torque.noise == pytest.approx(100 * 0.3048 * 4.4482216152605, rel=1e-12)
+    assert s.flow.noise == pytest.approx(2 * 3.785411784e-3 / 60.0, rel=1e-12)
+    assert s.block_position.noise == pytest.approx(0.01) and s.rpm.noise == 1.5
+    # a force where a pressure goes is refused naming the field
+    data["sensors"]["spp"] = {"noise": "50 kN"}
+    with pytest.raises(ScenarioError, match=r"sensors\.spp\.noise"):
+        load_scenario(data)
+    # a scenario is pickled with a run's checkpoints: its channel models too
+    assert pickle.loads(pickle.dumps(sc)) == sc
+
+
+def test_a_log_rate_must_be_a_whole_number_of_steps():
+    # 100 Hz with 1 s steps was logged at 1 Hz, and 0.3 Hz at 0.333 Hz, without a word
+    data = yaml.safe_load(scenario_yaml("short"))
+    for rate, dt in ((100.0, "1 s"), (0.3, "1 s"), (0.2, "10 s")):
+        data["sensors"] = {"rate": rate}
+        data["simulation"] = {**data.get("simulation", {}), "dt": dt}
+        with pytest.raises(ScenarioError, match=r"sensors\.rate .* whole number"):
+            load_scenario(data)
+    for rate, dt in ((0.5, "1 s"), (10.0, "0.1 s"), (0.1, "10 s")):
+        data["sensors"] = {"rate": rate}
+        data["simulation"]["dt"] = dt
+        assert load_scenario(data).sensors.rate == rate
+    # left at its default, the log is every step when a step is longer than a second
+    data.pop("sensors")
+    data["simulation"]["dt"] = "10 s"
+    assert load_scenario(data).simulation.dt == 10.0
+
+
 def test_an_optional_quantity_out_of_range_names_its_unit():
     # rop_max is optional (Rop | None): its unit had been left out of the range error
     data = yaml.safe_load(scenario_yaml("short"))
