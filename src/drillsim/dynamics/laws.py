@@ -149,6 +149,11 @@ class SmoothStribeckFriction:
         )
 
 
+#: The largest apparent bit-rock friction coefficient the bit law takes [-]: past any bit (a
+#: PDC bit's reads about 0.3-1.5), so a larger one is a slip of the inputs
+MAX_BIT_FRICTION = 5.0
+
+
 def BitRockFriction(
     wob: float, bit_diameter: float, mu_static: float, mu_kinetic: float, decay_rpm: float
 ) -> StribeckFriction:
@@ -173,8 +178,8 @@ def BitRockFriction(
     """
     wob = as_scalar("wob", wob, lo=0.0, lo_open=True, unit="N")
     d = as_scalar("bit_diameter", bit_diameter, lo=0.0, lo_open=True, unit="m")
-    mk = as_scalar("mu_kinetic", mu_kinetic, lo=0.0, hi=5.0)
-    ms = as_scalar("mu_static", mu_static, lo=mk, hi=5.0)
+    mk = as_scalar("mu_kinetic", mu_kinetic, lo=0.0, hi=MAX_BIT_FRICTION)
+    ms = as_scalar("mu_static", mu_static, lo=mk, hi=MAX_BIT_FRICTION)
     return StribeckFriction(d / 3.0 * wob * ms, d / 3.0 * wob * mk, decay_rpm)
 
 

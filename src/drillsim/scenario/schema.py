@@ -26,6 +26,7 @@ from pydantic import (
 
 from drillsim import units
 from drillsim.drillstring import STEEL, Component
+from drillsim.dynamics.laws import MAX_BIT_FRICTION
 from drillsim.hydraulics.circulation import MAX_FLOW_RATE, MAX_NOZZLE_DIAMETER
 
 SCHEMA_VERSION = 1
@@ -751,6 +752,19 @@ class Scenario(_Model):
                 f"physics steps of simulation.dt ({dt:g} s): it must be a whole number of "
                 f"them, 1 or more (e.g. {1.0 / dt:g} Hz, {0.5 / dt:g} Hz, {0.1 / dt:g} Hz)"
             )
+        # the bit's apparent friction in each rock (the DSATS mu, formation x bit
+        # aggressiveness) and at rest (times the velocity weakening): the torsional model's
+        # bit-rock law holds up to 5, past any bit (a PDC bit's reads about 0.3-1.5)
+        for i, f in enumerate(self.formations):
+            mu = f.aggressiveness * self.bit.aggressiveness
+            if mu * f.static_friction_ratio > MAX_BIT_FRICTION * (1.0 + 1e-12):
+                raise ValueError(
+                    f"formations[{i}] '{f.name}': the bit's friction at rest, aggressiveness "
+                    f"{f.aggressiveness:g} x bit.aggressiveness {self.bit.aggressiveness:g} x "
+                    f"static_friction_ratio {f.static_friction_ratio:g} = "
+                    f"{mu * f.static_friction_ratio:.3g}, is over {MAX_BIT_FRICTION:g} (a PDC "
+                    "bit's apparent friction is about 0.3-1.5): lower one of them"
+                )
         pumps = self.rig.pumps.max_flow
         mwd = self.sensors.mwd_min_flow
         for i, r in enumerate(self.roadmap):

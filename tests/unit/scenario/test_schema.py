@@ -405,6 +405,19 @@ def test_a_log_rate_must_be_a_whole_number_of_steps():
     assert load_scenario(data).simulation.dt == 10.0
 
 
+def test_a_rock_and_bit_too_aggressive_for_the_bit_law_are_refused():
+    # bit aggressiveness 3.3 in the bent-motor well's shale (1.2, velocity weakening 1.6) gave
+    # a friction at rest of 6.3, and the run stopped at its first severity point with
+    # "mu_static must be in [3.2723, 5]"
+    data = yaml.safe_load(scenario_yaml("bent-motor"))
+    data["bit"]["aggressiveness"] = 3.3
+    with pytest.raises(ScenarioError, match=r"formations\[0\] .* = 6\.34, is over 5"):
+        load_scenario(data)
+    # at the bound itself it is taken: 1.2 x 2.6 x 1.6 = 4.99
+    data["bit"]["aggressiveness"] = 2.6
+    assert load_scenario(data).bit.aggressiveness == 2.6
+
+
 def test_an_optional_quantity_out_of_range_names_its_unit():
     # rop_max is optional (Rop | None): its unit had been left out of the range error
     data = yaml.safe_load(scenario_yaml("short"))
