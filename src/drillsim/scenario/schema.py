@@ -564,15 +564,20 @@ class RoadmapStep(_Model):
 
     @model_validator(mode="after")
     def _bounds(self):
-        for name in ("wob", "rpm"):
+        # said in the units a driller reads them (kN, rev/min), as the file may write tonnes
+        for name, scale, unit in (("wob", 1e-3, "kN"), ("rpm", 1.0, "rev/min")):
             lo, hi = getattr(self, f"{name}_min"), getattr(self, f"{name}_max")
             nominal = getattr(self, name)
+
+            def shown(v, scale=scale, unit=unit):
+                return f"{v * scale:.4g} {unit}"
+
             if lo is not None and hi is not None and lo >= hi:
-                raise ValueError(f"{name}_min ({lo:g}) must be below {name}_max ({hi:g})")
+                raise ValueError(f"{name}_min ({shown(lo)}) must be below {name}_max ({shown(hi)})")
             if hi is not None and nominal > hi * (1 + 1e-9):
-                raise ValueError(f"{name} ({nominal:g}) is above {name}_max ({hi:g})")
+                raise ValueError(f"{name} ({shown(nominal)}) is above {name}_max ({shown(hi)})")
             if lo is not None and nominal < lo * (1 - 1e-9):
-                raise ValueError(f"{name} ({nominal:g}) is below {name}_min ({lo:g})")
+                raise ValueError(f"{name} ({shown(nominal)}) is below {name}_min ({shown(lo)})")
         return self
 
 

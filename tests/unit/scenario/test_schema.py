@@ -137,7 +137,7 @@ def test_roadmap_bounds_are_checked():
         load_scenario(data)
     data = yaml.safe_load(scenario_yaml("short"))
     data["roadmap"][0].update(rpm_max=100)  # the nominal pair is 150 rev/min
-    with pytest.raises(ScenarioError, match=r"rpm \(150\) is above rpm_max"):
+    with pytest.raises(ScenarioError, match=r"rpm \(150 rev/min\) is above rpm_max"):
         load_scenario(data)
     data = yaml.safe_load(scenario_yaml("short"))
     data["controller"] = {"automation": {"wob_rate": "2 klbf/min", "rpm_period": "5 min"}}
@@ -416,6 +416,19 @@ def test_a_rock_and_bit_too_aggressive_for_the_bit_law_are_refused():
     # at the bound itself it is taken: 1.2 x 2.6 x 1.6 = 4.99
     data["bit"]["aggressiveness"] = 2.6
     assert load_scenario(data).bit.aggressiveness == 2.6
+
+
+def test_a_roadmap_pair_outside_its_bounds_is_said_in_kn_and_rev_per_min():
+    # "wob (201723) is above wob_max (196133)": newtons without their unit, where the file
+    # wrote tonnes. 20.57 t and 20 t are 201.7 and 196.1 kN (g = 9.80665 m/s^2)
+    data = yaml.safe_load(scenario_yaml("default"))
+    data["roadmap"][0]["wob"] = "20.57 t"
+    with pytest.raises(ScenarioError, match=r"wob \(201\.7 kN\) is above wob_max \(196\.1 kN\)"):
+        load_scenario(data)
+    data = yaml.safe_load(scenario_yaml("default"))
+    data["roadmap"][0]["rpm"] = 54
+    with pytest.raises(ScenarioError, match=r"rpm \(54 rev/min\) is below rpm_min \(80 rev/min\)"):
+        load_scenario(data)
 
 
 def test_an_optional_quantity_out_of_range_names_its_unit():
