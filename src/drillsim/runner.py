@@ -396,7 +396,8 @@ class Runner:
         _reset(self.controller, m)
         self.measurements = m
         self._wall0 = time.perf_counter()
-        self._log_every = max(1, round(1.0 / (sc.sensors.rate * sim.dt)))
+        rate = sc.sensors.rate if sc.sensors.rate is not None else 1.0  # null: about 1 Hz
+        self._log_every = max(1, round(1.0 / (rate * sim.dt)))
         self._threshold = sc.controller.automation.sss_threshold
         return m
 

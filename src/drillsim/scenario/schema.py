@@ -514,12 +514,12 @@ BlockNoise = _channel("BlockNoise", "length", "block position")
 
 
 class SensorsSpec(_Model):
-    rate: float = Field(
-        1.0,
+    rate: float | None = Field(
+        None,
         gt=0.0,
         le=100.0,
-        description="log rate [Hz]: a whole number of simulation.dt steps a row; if not "
-        "given, 1 Hz (every step when a step is longer)",
+        description="log rate [Hz]: a whole number of simulation.dt steps a row; if null, "
+        "1 Hz (every step when a step is longer)",
     )
     hookload: HookloadNoise = HookloadNoise(noise=2e3)
     torque: TorqueNoise = TorqueNoise(noise=150.0)
@@ -747,10 +747,10 @@ class Scenario(_Model):
             )
         # the log is written every whole number of physics steps: a rate over the step's, or
         # one whose period falls between steps, would be logged at another rate without a word
-        # (a rate left at its default is about 1 Hz: every step when a step is longer)
-        steps = 1.0 / (self.sensors.rate * self.simulation.dt)
-        given = "rate" in self.sensors.model_fields_set
-        if given and (steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-4 * steps):
+        # (a rate left null is about 1 Hz: every step when a step is longer)
+        rate = self.sensors.rate
+        steps = math.inf if rate is None else 1.0 / (rate * self.simulation.dt)
+        if rate is not None and (steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-4 * steps):
             dt = self.simulation.dt
             raise ValueError(
                 f"sensors.rate ({self.sensors.rate:g} Hz) gives a log period of {steps:.4g} "

@@ -399,10 +399,15 @@ def test_a_log_rate_must_be_a_whole_number_of_steps():
         data["sensors"] = {"rate": rate}
         data["simulation"]["dt"] = dt
         assert load_scenario(data).sensors.rate == rate
-    # left at its default, the log is every step when a step is longer than a second
+    # left at its default, the log is every step when a step is longer than a second; and the
+    # scenario as a run stores it (every field written out, as drillsim.runner does) reads
+    # back, as a resume reads it
     data.pop("sensors")
     data["simulation"]["dt"] = "10 s"
-    assert load_scenario(data).simulation.dt == 10.0
+    sc = load_scenario(data)
+    assert sc.simulation.dt == 10.0 and sc.sensors.rate is None
+    stored = yaml.safe_dump(sc.model_dump(mode="json"), sort_keys=False)
+    assert load_scenario(yaml.safe_load(stored)) == sc
 
 
 def test_a_rock_and_bit_too_aggressive_for_the_bit_law_are_refused():
