@@ -2028,6 +2028,7 @@ def report(
 ) -> None:
     """Write the self-contained HTML end-of-well report of a run."""
     from drillsim.report import write_report
+    from drillsim.scenario import ScenarioError
 
     if output is not None:
         _output_file(output, "--output")
@@ -2036,6 +2037,15 @@ def report(
     try:
         with _writing(out):
             out = write_report(rs, run_id, out)
+    except ScenarioError as exc:
+        # a run an earlier drillsim recorded, whose scenario today's checks refuse: its log
+        # and survey are still there (drillsim export)
+        _exit_with(
+            ValueError(
+                f"run {run_id}'s stored scenario does not validate under this drillsim, so its "
+                f"report cannot be drawn (drillsim export still reads the run): {exc}"
+            )
+        )
     finally:
         rs.close()
     console.print(f"wrote {out}")

@@ -459,3 +459,35 @@ def test_a_write_that_fails_says_so_with_its_path(tmp_path, monkeypatch, short_5
     assert res.exit_code == 1, res.output
     assert f"could not write {out}" in words and "No space left on device" in words
     assert "Traceback" not in res.output
+
+
+def test_a_report_of_a_run_whose_stored_scenario_no_longer_validates_says_so(tmp_path, short_55m):
+    # a run an earlier drillsim recorded, with a roadmap flow today's loader refuses (under the
+    # MWD's minimum): the report cannot be drawn, and says why instead of a traceback
+    import sqlite3
+
+    import yaml
+
+    well = tmp_path / "short-55m.yaml"
+    well.write_text(yaml.safe_dump(short_55m))
+    store = tmp_path / "store"
+    drilled = runner.invoke(app, ["run", str(well), "--store", str(store), "--no-exports"])
+    assert drilled.exit_code == 0, drilled.output
+    old = dict(short_55m)
+    old["roadmap"] = [{**short_55m["roadmap"][0], "flow_rate": "200 L/min"}]
+    con = sqlite3.connect(store / "drillsim.sqlite")
+    try:
+        with con:
+            con.execute("UPDATE runs SET scenario_yaml = ? WHERE id = 1", (yaml.safe_dump(old),))
+    finally:
+        con.close()
+    res = runner.invoke(app, ["report", "1", "--store", str(store)])
+    words = _words(res.output)
+    assert res.exit_code == 2, res.output
+    assert "stored scenario does not validate" in words and "200 L/min" in words
+    assert "Traceback" not in res.output
+    # the run itself is still read
+    exported = runner.invoke(
+        app, ["export", "1", "--store", str(store), "-o", str(tmp_path / "l.csv")]
+    )
+    assert exported.exit_code == 0 and (tmp_path / "l.csv").stat().st_size > 0
