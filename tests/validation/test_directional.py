@@ -74,3 +74,13 @@ def test_automated_driller_beats_the_roadmap_pair_safely(drilled):
     assert fixed["stick_slip_time_fraction"] > 0.1
     assert auto["stick_slip_time_fraction"] < 0.25 * fixed["stick_slip_time_fraction"]
     assert set(auto["optimiser"]) == {"Hordaland claystone", "Balder tuff", "Heimdal sandstone"}
+
+
+def test_steering_areas_hit_the_targets(drilled):
+    # the seed's steering areas with the automated driller (`drillsim run --steering areas`):
+    # once drilled at 4.1 deg/30 m, steering on the MWD's noise, and stalled on torque at
+    # 2,910 m; held to the same bounds as the other controllers
+    s = drilled("default", "auto", "areas")
+    assert s["td_reached"]
+    assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
+    assert 0.0 < s["tortuosity_deg_per_30m"] < 3.0

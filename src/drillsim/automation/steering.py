@@ -50,6 +50,9 @@ PI_GAINS = (1.0, 0.005)
 #: Integral gain of the toolface trim from the MWD toolface while sliding [-/step]: a 100 s
 #: time constant, slower than the MWD's delay and the tool's lag.
 TOOLFACE_TRIM_GAIN = 0.01
+#: The RSS's hold zone in the steering areas, in standard deviations of the MWD's inclination
+#: and azimuth noise (DirectionalDriller._steering_areas)
+AREAS_NOISE_SIGMAS = 5.0
 
 
 class DirectionalDriller:
@@ -122,12 +125,33 @@ class DirectionalDriller:
         self.events: list = []
         self._last_md = None
         self._pi = PIAttitudeController(*PI_GAINS, self.tool_dls)
-        self._areas = SteeringAreas()
+        self._areas = self._steering_areas()
         self._cmd = (0.0, 0.0)
         self._last_station: tuple | None = None  # (survey, its last tangent's down component)
         self._tf_set = 0.0
         self._tf_trim = 0.0
         self._spp_off = None
+
+    def _steering_areas(self) -> SteeringAreas:
+        """The steering areas the ``areas`` mode steers by.
+
+        A bent motor sets a stand's slide from one reading at its start: the seed's hold zone.
+        An RSS acts on every reading, and a hold zone inside the MWD's noise makes it steer on
+        the noise: with the seed's 0.1 deg and the default sensors (0.1 and 0.3 deg of
+        inclination and azimuth noise) the default well was drilled at 4.1 deg/30 m of
+        tortuosity and stalled on torque at 2,910 m. Its inner ellipse is 5 standard
+        deviations of the noise on each axis (the turn angle ``sin(Inc) dAz`` at most the
+        azimuth's), the band to full steering as wide as the seed's (1.4 deg). Measured on the
+        default well: at 3 standard deviations it still drilled at 2.4-2.6 deg/30 m and
+        stalled once; at 5, TD at 1.0 deg/30 m, every target within 1.5 m.
+        """
+        if self.is_motor:
+            return SteeringAreas()
+        s = self.scenario.sensors
+        inner_inc = max(SteeringAreas.inner_inc, AREAS_NOISE_SIGMAS * s.inc_noise)
+        inner_turn = max(SteeringAreas.inner_azi, AREAS_NOISE_SIGMAS * s.azi_noise)
+        band = SteeringAreas.outer_inc - SteeringAreas.inner_inc
+        return SteeringAreas(inner_inc, inner_turn, inner_inc + band, inner_turn + band)
 
     @property
     def survey(self) -> Survey:
