@@ -35,6 +35,13 @@ def test_yaml_round_trip(tmp_path):
     assert load_scenario(j).name == "short"
 
 
+def _error_at(data: dict, path: str) -> str:
+    """The loader's message for the field at ``path`` of a scenario it must refuse."""
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    return dict(info.value.errors)[path]
+
+
 def broken():
     data = yaml.safe_load(scenario_yaml("short"))
     data["drill_string"]["components"][3]["id"] = "9 in"
@@ -60,9 +67,7 @@ def test_a_field_given_nan_is_called_not_a_number(nan):
     # NaN fails every bound, and the message said only "less than or equal to 5"
     data = yaml.safe_load(scenario_yaml("short"))
     data["formations"][0]["aggressiveness"] = nan
-    with pytest.raises(ScenarioError) as info:
-        load_scenario(data)
-    assert dict(info.value.errors)["formations[0].aggressiveness"].startswith("not a number; ")
+    assert _error_at(data, "formations[0].aggressiveness").startswith("not a number; ")
 
 
 def test_cross_field_errors():
@@ -303,9 +308,7 @@ def test_a_weight_far_from_the_steel_section_is_refused_as_a_misread_unit():
     # 0.0174 m^2 x 7850 kg/m^3 x g = 1,340 N/m); the weight of the section itself is taken
     data = yaml.safe_load(scenario_yaml("short"))
     data["drill_string"]["components"][3]["linear_weight"] = 91
-    with pytest.raises(ScenarioError) as info:
-        load_scenario(data)
-    msg = dict(info.value.errors)["drill_string.components[3]"]
+    msg = _error_at(data, "drill_string.components[3]")
     assert "linear_weight (91.0 N/m) is 0.068 times" in msg
     assert "steel section (1,340 N/m in air)" in msg and "'22.6 lbf/ft'" in msg
     # aluminium pipe on steel tool joints (0.4 of the steel) and heavy-weight pipe are taken
@@ -330,15 +333,10 @@ def test_a_quantity_out_of_range_is_quoted_as_written_beside_its_si_value():
     # shows what the file says and what it was read as, so a wrong unit is seen at once
     data = yaml.safe_load(scenario_yaml("short"))
     data["well"]["kickoff_md"] = "60000 ft"
-    with pytest.raises(ScenarioError) as info:
-        load_scenario(data)
-    msg = dict(info.value.errors)["well.kickoff_md"]
-    assert msg.endswith("15000 m (got '60000 ft', 18288 m)")
+    assert _error_at(data, "well.kickoff_md").endswith("15000 m (got '60000 ft', 18288 m)")
     # a bare number is already SI: it is shown with the unit it was read in
     data["well"]["kickoff_md"] = 20000
-    with pytest.raises(ScenarioError) as info:
-        load_scenario(data)
-    assert dict(info.value.errors)["well.kickoff_md"].endswith("(got 20000.0 m)")
+    assert _error_at(data, "well.kickoff_md").endswith("(got 20000.0 m)")
 
 
 def test_a_roadmap_flow_the_mwd_cannot_pulse_with_is_refused():
