@@ -150,7 +150,8 @@ class SmoothStribeckFriction:
 
 
 #: The largest apparent bit-rock friction coefficient the bit law takes [-]: past any bit (a
-#: PDC bit's reads about 0.3-1.5), so a larger one is a slip of the inputs
+#: bit's sliding friction is typically 0.6-2.0, seed 7.6 after Pessier & Fear, SPE 24584), so
+#: a larger one is a slip of the inputs
 MAX_BIT_FRICTION = 5.0
 
 

@@ -759,7 +759,7 @@ class Scenario(_Model):
             )
         # the bit's apparent friction in each rock (the DSATS mu, formation x bit
         # aggressiveness) and at rest (times the velocity weakening): the torsional model's
-        # bit-rock law holds up to 5, past any bit (a PDC bit's reads about 0.3-1.5)
+        # bit-rock law holds up to 5, past any bit (typically 0.6-2.0: seed 7.6, Pessier & Fear)
         for i, f in enumerate(self.formations):
             mu = f.aggressiveness * self.bit.aggressiveness
             if mu * f.static_friction_ratio > MAX_BIT_FRICTION * (1.0 + 1e-12):
@@ -767,8 +767,8 @@ class Scenario(_Model):
                     f"formations[{i}] '{f.name}': the bit's friction at rest, aggressiveness "
                     f"{f.aggressiveness:g} x bit.aggressiveness {self.bit.aggressiveness:g} x "
                     f"static_friction_ratio {f.static_friction_ratio:g} = "
-                    f"{mu * f.static_friction_ratio:.3g}, is over {MAX_BIT_FRICTION:g} (a PDC "
-                    "bit's apparent friction is about 0.3-1.5): lower one of them"
+                    f"{mu * f.static_friction_ratio:.3g}, is over {MAX_BIT_FRICTION:g} (a "
+                    "bit's sliding friction is typically 0.6-2.0): lower one of them"
                 )
         pumps = self.rig.pumps.max_flow
         mwd = self.sensors.mwd_min_flow
