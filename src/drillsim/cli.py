@@ -105,13 +105,7 @@ def _writing(path: Path):
     try:
         yield
     except OSError as exc:
-        Console(stderr=True).print(
-            f"error: could not write {path}: {exc.strerror or exc}",
-            style="red",
-            soft_wrap=True,
-            markup=False,
-        )
-        raise typer.Exit(1) from None
+        _exit_with(f"could not write {path}: {exc.strerror or exc}", code=1)
 
 
 def _show(table: Table) -> None:
@@ -1217,10 +1211,11 @@ def _well_or_exit(source):
         raise typer.Exit(2) from None
 
 
-def _exit_with(exc: Exception) -> None:
-    """A user's mistake said on stderr, in red, and exit code 2 (no traceback)."""
+def _exit_with(exc: Exception | str, code: int = 2) -> None:
+    """A user's mistake (exit code 2) or a failure the command met (1) said on stderr, in
+    red, without a traceback."""
     Console(stderr=True).print(f"error: {exc}", style="red", soft_wrap=True, markup=False)
-    raise typer.Exit(2) from None
+    raise typer.Exit(code) from None
 
 
 def _load_or_exit(source: str):
@@ -2041,10 +2036,8 @@ def report(
         # a run an earlier drillsim recorded, whose scenario today's checks refuse: its log
         # and survey are still there (drillsim export)
         _exit_with(
-            ValueError(
-                f"run {run_id}'s stored scenario does not validate under this drillsim, so its "
-                f"report cannot be drawn (drillsim export still reads the run): {exc}"
-            )
+            f"run {run_id}'s stored scenario does not validate under this drillsim, so its "
+            f"report cannot be drawn (drillsim export still reads the run): {exc}"
         )
     finally:
         rs.close()
