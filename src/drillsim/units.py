@@ -66,6 +66,8 @@ def _build_registry() -> pint.UnitRegistry:
     # Pound-mass per cubic foot is built by pint (lb/ft**3); US gallons and barrels per minute.
     ureg.define("gpm = gallon / minute")
     ureg.define("bpm = oil_barrel / minute")
+    # "rev", as motor data sheets write revolutions ("0.16 rev/gal").
+    ureg.define("@alias turn = rev")
     # Dogleg severity in the two customary normalisations.
     ureg.define("deg_per_30m = degree / (30 * meter)")
     ureg.define("deg_per_100ft = degree / (100 * foot)")
@@ -107,6 +109,8 @@ KINDS: dict[str, str] = {
     "stiffness_torsional": "N*m/rad",
     "force_rate": "N/s",
     "rotary_acceleration": "rpm/s",
+    # a positive-displacement motor's turns per volume pumped through it (its "rev/gal")
+    "rev_per_volume": "rev/m**3",
     "dimensionless": "",
 }
 
@@ -133,6 +137,7 @@ SYSTEMS: dict[str, dict[str, str]] = {
         "power": "hp",
         "temperature": "degF",
         "force_rate": "klbf/min",
+        "rev_per_volume": "rev/gal",
     },
     "metric": {
         **KINDS,
@@ -150,6 +155,7 @@ SYSTEMS: dict[str, dict[str, str]] = {
         "power": "kW",
         "temperature": "degC",
         "force_rate": "kN/min",
+        "rev_per_volume": "rev/L",
     },
 }
 
@@ -338,6 +344,28 @@ def _check_kind(kind: str) -> str:
     return KINDS[kind]
 
 
+#: Kinds counted in turns. A unit without an angle in it ("Hz", "1/min", "1/gal") is read
+#: as turns per that unit -- the rotational frequency of ISO 80000-3 (a motor plate's
+#: "3000 min^-1", a shaft's "2 Hz") -- not as radians, as pint would read it (a factor of 2 pi).
+_TURN_KINDS = frozenset({"rotary_speed", "rotary_acceleration", "rev_per_volume"})
+
+
+@lru_cache(maxsize=256)
+def _in_turns(unit: str, kind: str) -> str:
+    """``unit`` as :func:`to_si` reads it for ``kind``: ``revolution * (unit)`` for a kind of
+    :data:`_TURN_KINDS` and a unit of its dimension with no angle in it, else ``unit``."""
+    if kind not in _TURN_KINDS:
+        return unit
+    src = _unit(unit)
+    if src.dimensionality != _unit(KINDS[kind]).dimensionality:
+        return unit  # the dimension's own error, said of the unit as written
+    root = registry.get_root_units(src)[1]
+    if "radian" in dict(registry.Quantity(1.0, root).unit_items()):
+        return unit
+    text = _normalise_unit(unit)
+    return f"revolution * ({text})" if text else "revolution"
+
+
 @lru_cache(maxsize=1024)
 def _factor(from_unit: str, to_unit: str) -> tuple[float, float]:
     """Return (scale, offset) so that ``to = scale * from + offset``."""
@@ -404,7 +432,7 @@ def to_si(value, unit: str, kind: str):
     """
     target = _check_kind(kind)
     try:
-        return convert(value, unit, target)
+        return convert(value, _in_turns(unit, kind), target)
     except UnitError as exc:
         mass_unit = _WEIGHT_KINDS.get(kind)
         if mass_unit is not None and _is_unit_of(unit, mass_unit):
@@ -428,7 +456,7 @@ def from_si(value, kind: str, unit: str):
     """
     source = _check_kind(kind)
     try:
-        return convert(value, source, unit)
+        return convert(value, source, _in_turns(unit, kind))
     except UnitError as exc:
         mass_unit = _WEIGHT_KINDS.get(kind)
         if mass_unit is not None and _is_unit_of(unit, mass_unit):
@@ -452,7 +480,9 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
     ----------
     text : str or float
         ``"12.25 in"``, ``"10.5 ppg"``, ``"15 kft.lbf"`` ... A bare number is taken in
-        ``default_unit`` if given, otherwise in the internal unit of ``kind``.
+        ``default_unit`` if given, otherwise in the internal unit of ``kind``. A rotary
+        speed, its rate of change and a motor's turns per volume count turns: a unit without
+        an angle (``"2 Hz"``, ``"3000 1/min"``) is turns per that unit, not radians.
     kind : str
         The kind of quantity (a key of :data:`KINDS`).
     default_unit : str, optional
@@ -499,7 +529,7 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
     if not math.isfinite(value):
         raise UnitError(f"{kind}: {text!r} is not a finite number")
     try:
-        out = float(convert(value, unit, target))
+        out = float(convert(value, _in_turns(unit, kind), target))
     except UnitError as exc:
         out = _as_weight(value, unit, kind)
         if out is None:

@@ -66,6 +66,18 @@ from drillsim import units
         ('8.5"', "diameter", 8.5 * 0.0254),
         ("19.5 PPF", "linear_weight", 19.5 * 0.45359237 * 9.80665 / 0.3048),
         ("29.8 kg/m", "linear_weight", 29.8 * 9.80665),
+        # turns: a unit without an angle is a rotational frequency (ISO 80000-3: 1 Hz of a
+        # shaft is a turn a second), not radians; one with an angle is read as written
+        ("2 Hz", "rotary_speed", 120.0),
+        ("3000 1/min", "rotary_speed", 3000.0),
+        ("2 rev/s", "rotary_speed", 120.0),
+        ("10 rad/s", "rotary_speed", 10.0 * 60.0 / (2.0 * math.pi)),
+        ("1 Hz/s", "rotary_acceleration", 60.0),
+        # a motor's data sheet: 0.16 rev/gal (US gallon, NIST)
+        ("0.16 rev/gal", "rev_per_volume", 0.16 / 3.785411784e-3),
+        ("0.16 rpm/gpm", "rev_per_volume", 0.16 / 3.785411784e-3),
+        ("0.16 1/gal", "rev_per_volume", 0.16 / 3.785411784e-3),
+        ("0.5 rev/L", "rev_per_volume", 500.0),
     ],
 )
 def test_parse_quantity_matches_nist_factors(text, kind, expected):
@@ -75,10 +87,19 @@ def test_parse_quantity_matches_nist_factors(text, kind, expected):
 
 def test_round_trip_through_each_system():
     for system in units.SYSTEMS:
-        for kind in ("length", "force", "torque", "pressure", "density", "flow_rate", "rop"):
+        kinds = ("length", "force", "torque", "pressure", "density", "flow_rate", "rop")
+        for kind in (*kinds, "rotary_speed", "rev_per_volume"):
             unit = units.unit_for(kind, system)
             back = units.to_si(units.from_si(1234.5, kind, unit), unit, kind)
             assert back == pytest.approx(1234.5, rel=1e-12), (system, kind)
+
+
+def test_a_rotary_speed_is_shown_in_turns_too():
+    # the reverse of the reading above: 120 rev/min is 2 turns a second, 2 Hz of a shaft
+    assert units.from_si(120.0, "rotary_speed", "Hz") == pytest.approx(2.0, rel=1e-12)
+    assert units.to_si(2.0, "Hz", "rotary_speed") == pytest.approx(120.0, rel=1e-12)
+    # an angle per time is an angular speed: 2 pi rad/s is a turn a second
+    assert units.from_si(60.0, "rotary_speed", "rad/s") == pytest.approx(2 * math.pi, rel=1e-12)
 
 
 def test_bare_number_takes_default_or_internal_unit():

@@ -73,6 +73,7 @@ Inertia = _quantity("mass_moment_of_inertia", "moment of inertia")
 Power = _quantity("power", "power")
 ForceRate = _quantity("force_rate", "rate of change of force")
 RotaryAcceleration = _quantity("rotary_acceleration", "rate of change of rotary speed")
+RevPerVolume = _quantity("rev_per_volume", "turns per volume pumped")
 
 
 class _Model(BaseModel):
@@ -315,7 +316,8 @@ class MotorSpec(_Model):
     bend_angle: Angle = Field(1.5, gt=0.0, le=3.0)
     bit_to_bend: Length = Field(1.8, gt=0.0)
     bend_to_stabilizer: Length = Field(5.5, gt=0.0)
-    rev_per_volume: float = Field(0.16 / 3.785411784e-3, gt=0.0, description="[rev/m3]")
+    # a motor's speed per flow, as its data sheet gives it ("0.16 rev/gal")
+    rev_per_volume: RevPerVolume = Field(units.to_si(0.16, "rev/gal", "rev_per_volume"), gt=0.0)
     max_flow: FlowRate = Field(0.04, gt=0.0)
     max_dp: Pressure = Field(5.2e6, ge=MIN_PUMP_PRESSURE)
     max_torque: Torque = Field(10.8e3, gt=0.0)

@@ -42,6 +42,19 @@ def _error_at(data: dict, path: str) -> str:
     return dict(info.value.errors)[path]
 
 
+def test_a_motor_takes_its_turns_per_volume_as_its_data_sheet_writes_them():
+    data = yaml.safe_load(scenario_yaml("bent-motor"))
+    bha = data["drill_string"]["bha"]
+    gal = 3.785411784e-3  # US gallon [m^3], NIST
+    for text in ("0.2 rev/gal", "0.2 rpm/gpm"):
+        bha["rev_per_volume"] = text
+        got = load_scenario(data).drill_string.bha.rev_per_volume
+        assert got == pytest.approx(0.2 / gal, rel=1e-12)  # exact factors: rounding only
+    bha["rev_per_volume"] = "0.2 m"
+    message = _error_at(data, "drill_string.bha.rev_per_volume")
+    assert "'0.2 m'" in message and "dimensions differ" in message
+
+
 def broken():
     data = yaml.safe_load(scenario_yaml("short"))
     data["drill_string"]["components"][3]["id"] = "9 in"

@@ -23,7 +23,7 @@ formations:
   - {name: Balder tuff, top_tvd: 1600 m, rock: tuff, ucs: 55 MPa, friction_angle: 30 deg, pore_gradient: 1.08 sg, fracture_gradient: 1.75 sg, aggressiveness: 0.8, abrasiveness: 1.5, walk_rate: -0.3 deg/30m}
   - {name: Heimdal sandstone, top_tvd: 2100 m, rock: sandstone, ucs: 70 MPa, friction_angle: 34 deg, pore_gradient: 1.15 sg, fracture_gradient: 1.85 sg, aggressiveness: 0.9, abrasiveness: 2.5, walk_rate: 0.4 deg/30m}
 drill_string:
-  bha: {type: bent_motor, bend_angle: 1.5 deg, bit_to_bend: 1.8 m, bend_to_stabilizer: 5.5 m, max_flow: 2650 L/min, max_dp: 750 psi, max_torque: 8000 ft.lbf, stall_dp: 1350 psi, toolface_lag: 30 s}
+  bha: {type: bent_motor, bend_angle: 1.5 deg, bit_to_bend: 1.8 m, bend_to_stabilizer: 5.5 m, rev_per_volume: 0.16 rev/gal, max_flow: 2650 L/min, max_dp: 750 psi, max_torque: 8000 ft.lbf, stall_dp: 1350 psi, toolface_lag: 30 s}
   components:   # from the bit up
     - {kind: bit, name: 8 1/2 in PDC bit, od: 8.5 in, id: 2 in, length: 0.3 m, linear_weight: 150 lbf/ft}
     - {kind: motor, name: 6 3/4 in 7/8 bent motor, od: 6.75 in, id: 2.25 in, length: 8.5 m, linear_weight: 100 lbf/ft}
