@@ -166,7 +166,15 @@ def load_spec(spec) -> SweepSpec:
             a, unit_a = _number(path, kind, values[0])
             b, unit_b = _number(path, kind, values[1])
             if unit_b != unit_a:
-                b = units.convert(b, unit_b, unit_a)
+                # the high bound in the low one's unit, read as the scenario reads a quantity
+                # (a rotary speed in turns, a weight in mass units for a force)
+                try:
+                    b = units.convert_quantity(f"{b!r} {unit_b}".strip(), unit_a)
+                except units.UnitError as exc:
+                    raise SweepError(
+                        f"parameters.{path}.{kind}: {values[1]!r} cannot be compared with "
+                        f"{values[0]!r}: {exc}"
+                    ) from None
             if kind == "uniform" and not a < b:
                 raise SweepError(f"parameters.{path}.uniform: low must be below high, got {values}")
             if kind == "normal" and not b > 0:

@@ -57,6 +57,11 @@ def test_plan_is_the_grid_times_the_draws_and_follows_the_seed():
         ({"parameters": {"bit.aggressiveness": {"lognormal": [1, 2]}}}, "grid, uniform"),
         ({"parameters": {"bit.aggressiveness": {"uniform": [2, 1]}}}, "low must be below"),
         ({"parameters": {"formations.0.ucs": {"uniform": ["1 cubit", "2 cubit"]}}}, "cubit"),
+        # bounds in units of different dimensions: once a UnitError that named no field
+        (
+            {"parameters": {"roadmap.0.wob": {"uniform": ["100 kN", "12 psi"]}}},
+            r"roadmap\.0\.wob\.uniform: '12 psi' cannot be compared with '100 kN'",
+        ),
         ({"driller": "manual"}, "driller"),
         ({"samples": 0}, "samples"),
         ({"colour": "red"}, "unknown sweep field"),
@@ -69,6 +74,19 @@ def test_plan_is_the_grid_times_the_draws_and_follows_the_seed():
 def test_bad_specs_are_refused_naming_the_field(edit, message):
     with pytest.raises(SweepError, match=message):
         load_spec({**SPEC, **edit})
+
+
+def test_uniform_bounds_in_two_units_are_read_as_the_scenario_reads_them():
+    # the high bound converted to the low one's unit: 3 Hz of a shaft is 180 rev/min (ISO
+    # 80000-3, a turn a second), 2,000 psi is 13.79 MPa (NIST: 1 psi = 6894.757 Pa)
+    spec = load_spec({**SPEC, "parameters": {"roadmap.0.rpm": {"uniform": ["100 rpm", "3 Hz"]}}})
+    assert spec.parameters["roadmap.0.rpm"] == ("uniform", [100.0, pytest.approx(180.0), "rpm"])
+    spec = load_spec(
+        {**SPEC, "parameters": {"formations.0.ucs": {"uniform": ["10 MPa", "2000 psi"]}}}
+    )
+    low, high, unit = spec.parameters["formations.0.ucs"][1]
+    assert (low, unit) == (10.0, "MPa")
+    assert high == pytest.approx(2000 * 6894.757293168e-6, rel=1e-12)  # exact factor
 
 
 def test_a_spec_that_cannot_be_read_is_a_sweep_error_naming_it(tmp_path):
