@@ -76,11 +76,15 @@ def test_automated_driller_beats_the_roadmap_pair_safely(drilled):
     assert set(auto["optimiser"]) == {"Hordaland claystone", "Balder tuff", "Heimdal sandstone"}
 
 
-def test_steering_areas_hit_the_targets(drilled):
-    # the seed's steering areas with the automated driller (`drillsim run --steering areas`):
-    # once drilled at 4.1 deg/30 m, steering on the MWD's noise, and stalled on torque at
-    # 2,910 m; held to the same bounds as the other controllers
-    s = drilled("default", "auto", "areas")
+@pytest.mark.parametrize("name", ["default", "bent-motor"])
+def test_steering_areas_hit_the_targets(drilled, name):
+    # the seed's steering areas with the automated driller (`drillsim run --steering areas`),
+    # held to the same bounds as the other controllers: the default well was once drilled at
+    # 4.1 deg/30 m, steering on the MWD's noise, and stalled on torque at 2,910 m; the
+    # bent-motor well at 8.6 deg/30 m, a whole stand slid for 1.4 deg of error, T3 missed by
+    # 10.8 m and 1,848 steps over a limit
+    s = drilled(name, "auto", "areas")
     assert s["td_reached"]
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
     assert 0.0 < s["tortuosity_deg_per_30m"] < 3.0
+    assert s["limit_violations"] == 0

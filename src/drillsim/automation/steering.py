@@ -135,22 +135,28 @@ class DirectionalDriller:
     def _steering_areas(self) -> SteeringAreas:
         """The steering areas the ``areas`` mode steers by.
 
-        A bent motor sets a stand's slide from one reading at its start: the seed's hold zone.
-        An RSS acts on every reading, and a hold zone inside the MWD's noise makes it steer on
-        the noise: with the seed's 0.1 deg and the default sensors (0.1 and 0.3 deg of
-        inclination and azimuth noise) the default well was drilled at 4.1 deg/30 m of
-        tortuosity and stalled on torque at 2,910 m. Its inner ellipse is 5 standard
-        deviations of the noise on each axis (the turn angle ``sin(Inc) dAz`` at most the
-        azimuth's), the band to full steering as wide as the seed's (1.4 deg). Measured on the
-        default well: at 3 standard deviations it still drilled at 2.4-2.6 deg/30 m and
-        stalled once; at 5, TD at 1.0 deg/30 m, every target within 1.5 m.
+        The hold zone. With the seed's 0.1 deg an RSS, which acts on every reading, steered
+        on the MWD's noise (0.1 and 0.3 deg of inclination and azimuth noise by default): the
+        default well was drilled at 4.1 deg/30 m of tortuosity and stalled on torque at
+        2,910 m. The inner ellipse is therefore 5 standard deviations of the noise on each axis
+        (the turn angle ``sin(Inc) dAz`` at most the azimuth's). Measured on the default well:
+        at 3 standard deviations it still drilled at 2.4-2.6 deg/30 m and stalled once; at 5,
+        TD at 1.0 deg/30 m, every target within 1.5 m.
+
+        The band to full steering. An RSS keeps the seed's 1.4 deg. A bent motor's steering
+        ratio is the share of a stand it slides (the seed's drilling cycle, 8), so its band is
+        the turn a stand slid whole makes, ``K_DLS x stand / 30 m``: the ratio is then the share
+        of the stand that turns the error beyond the hold zone. With the seed's 1.4 deg, an
+        error of 1.4 deg slid the whole stand and turned the hole 11.7 deg: the bent-motor well
+        was drilled at 8.6 deg/30 m, 1,848 steps over a limit, T3 missed by 10.8 m; with the
+        stand's turn, 1.2 deg/30 m, none over a limit, every target within 2.2 m.
         """
-        if self.is_motor:
-            return SteeringAreas()
         s = self.scenario.sensors
         inner_inc = max(SteeringAreas.inner_inc, AREAS_NOISE_SIGMAS * s.inc_noise)
         inner_turn = max(SteeringAreas.inner_azi, AREAS_NOISE_SIGMAS * s.azi_noise)
         band = SteeringAreas.outer_inc - SteeringAreas.inner_inc
+        if self.is_motor:
+            band = self.tool_dls * self.scenario.rig.drawworks.stand_length / 30.0
         return SteeringAreas(inner_inc, inner_turn, inner_inc + band, inner_turn + band)
 
     @property
