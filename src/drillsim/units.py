@@ -389,7 +389,10 @@ def convert(value, from_unit: str, to_unit: str):
         Magnitude in ``from_unit``.
     from_unit, to_unit : str
         Unit names as pint reads them, plus the drilling aliases (``ppg``, ``sg``, ``gpm``,
-        ``klbf``, ``kft.lbf``, ``deg/30m``, ``deg/100ft`` ...).
+        ``klbf``, ``kft.lbf``, ``deg/30m``, ``deg/100ft`` ...). As pint reads them: a unit
+        without an angle is radians here (``Hz`` to ``rpm`` is 9.55 rpm a hertz). The readers
+        that know the kind of quantity -- :func:`to_si`, :func:`from_si`,
+        :func:`parse_quantity`, :func:`convert_quantity` -- count a rotary speed in turns.
 
     Returns
     -------
