@@ -370,6 +370,19 @@ class Runner:
         self._limits = new
 
     # -- running --------------------------------------------------------------------------------
+    def __enter__(self) -> Runner:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        """Close a run still open when the ``with`` block ends (its store with it): marked
+        ``finished`` at its end, ``stopped`` before it, ``interrupted`` on an exception
+        (resumable from its last checkpoint, as a killed run is)."""
+        if self.writer is not None and self.summary is None:
+            if exc_type is not None:
+                self.finish("interrupted")
+            else:
+                self.finish("finished" if self.done else "stopped")
+
     def start(self) -> Measurements:
         """Register the run in the store, reset plant and controller; the first readings."""
         sc = self.scenario

@@ -92,11 +92,11 @@ def test_a_grid_from_no_wob_has_every_speed_safe_there(tmp_path):
     # and the run that failed goes on past the moment it stopped
     data = yaml.safe_load(scenario_yaml("short"))
     data["roadmap"][0]["wob"] = "0.5 t"
-    runner = make_runner(load_scenario(data), tmp_path, driller="auto")
-    runner.start()
-    while runner.simulator.t < 400.0:
-        runner.step()
-    assert runner.simulator.hole_depth > 1200.0  # drilling below the shoe
+    with make_runner(load_scenario(data), tmp_path, driller="auto") as runner:
+        runner.start()
+        while runner.simulator.t < 400.0:
+            runner.step()
+        assert runner.simulator.hole_depth > 1200.0  # drilling below the shoe
 
 
 def random_window(rng) -> OperatingWindow:

@@ -81,15 +81,16 @@ def test_a_scenario_the_loader_takes_drills_on(base, seed, tmp_path):
         runner = make_runner(scenario, tmp_path, driller=("auto", "roadmap")[seed % 2])
     except (ScenarioError, UnreachableTargetError):
         return  # refused with its reason: the loader's fuzz holds what it says
-    runner.start()
-    for _ in range(1500):
-        frame = runner.step()
-        if frame.row is not None:
-            inf = [v for v in frame.row if isinstance(v, float) and math.isinf(v)]
-            assert not inf, (said, frame.measurements.time)
-        if runner.done:
-            break
-    assert runner.simulator.t > 0.0, said
+    with runner:
+        runner.start()
+        for _ in range(1500):
+            frame = runner.step()
+            if frame.row is not None:
+                inf = [v for v in frame.row if isinstance(v, float) and math.isinf(v)]
+                assert not inf, (said, frame.measurements.time)
+            if runner.done:
+                break
+        assert runner.simulator.t > 0.0, said
 
 
 @pytest.mark.slow
@@ -105,8 +106,8 @@ def test_the_runs_that_once_stopped_drill_on(tmp_path):
             for part in head:
                 node = node[part]
             node[last] = value
-        runner = make_runner(load_scenario(data), tmp_path / base, driller="auto")
-        runner.start()
-        while runner.simulator.t < 1200.0:
-            runner.step()
-        assert runner.simulator.hole_depth > runner.simulator.start_md, base
+        with make_runner(load_scenario(data), tmp_path / base, driller="auto") as runner:
+            runner.start()
+            while runner.simulator.t < 1200.0:
+                runner.step()
+            assert runner.simulator.hole_depth > runner.simulator.start_md, base
