@@ -144,7 +144,7 @@ class DirectionalDriller:
         TD at 1.0 deg/30 m, every target within 1.5 m.
 
         The band to full steering. An RSS keeps the seed's 1.4 deg. A bent motor's steering
-        ratio is the share of a stand it slides (the seed's drilling cycle, 8), so its band is
+        ratio is the share of a stand it slides (the drilling cycle of seed 8), so its band is
         the turn a stand slid whole makes, ``K_DLS x stand / 30 m``: the ratio is then the share
         of the stand that turns the error beyond the hold zone. With the seed's 1.4 deg, an
         error of 1.4 deg slid the whole stand and turned the hole 11.7 deg: the bent-motor well
