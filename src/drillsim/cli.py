@@ -65,7 +65,7 @@ def _main(
     pass
 
 
-def _output_file(path: Path, option: str) -> Path:
+def _output_file(path: Path, option: str) -> None:
     """A file a command is asked to write, checked before the work: its folder is made if
     missing (as the folder outputs are); a usage error naming the option where the path is a
     folder or its folder cannot be made."""
@@ -78,10 +78,9 @@ def _output_file(path: Path, option: str) -> Path:
         raise typer.BadParameter(
             f"{str(path)!r}: its folder cannot be made ({exc.strerror or exc})", param_hint=option
         ) from None
-    return path
 
 
-def _output_folder(path: Path, option: str, shown: Path | None = None) -> Path:
+def _output_folder(path: Path, option: str, shown: Path | None = None) -> None:
     """A folder a command is asked to write into, checked before the work (and made after
     it, so that a command refused for its input leaves none): a usage error naming the option
     where a file stands there, or stands on its way. ``shown``: the path the user gave, if
@@ -95,7 +94,6 @@ def _output_folder(path: Path, option: str, shown: Path | None = None) -> Path:
                     f"{where}{str(part)!r} is a file, not a folder", param_hint=option
                 )
             break
-    return path
 
 
 @contextmanager
