@@ -169,7 +169,7 @@ def load_spec(spec) -> SweepSpec:
                 # the high bound in the low one's unit, read as the scenario reads a quantity
                 # (a rotary speed in turns, a weight in mass units for a force)
                 try:
-                    b = units.convert_quantity(f"{b!r} {unit_b}".strip(), unit_a)
+                    b = units.convert_quantity(str(values[1]), unit_a)
                 except units.UnitError as exc:
                     raise SweepError(
                         f"parameters.{path}.{kind}: {values[1]!r} cannot be compared with "
