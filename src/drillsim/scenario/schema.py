@@ -750,10 +750,11 @@ class Scenario(_Model):
         # the log is written every whole number of physics steps: a rate over the step's, or
         # one whose period falls between steps, would be logged at another rate without a word
         # (a rate left null is about 1 Hz: every step when a step is longer)
-        rate = self.sensors.rate
-        steps = math.inf if rate is None else 1.0 / (rate * self.simulation.dt)
-        if rate is not None and (steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-4 * steps):
-            dt = self.simulation.dt
+        rate, dt = self.sensors.rate, self.simulation.dt
+        steps = None if rate is None else 1.0 / (rate * dt)
+        # 1e-9: the round-off of 1 / (rate dt) for an exact rate; 1e-4 of the period: a rate
+        # written to five figures (0.33333 Hz for a 3 s period) stands for the whole period
+        if steps is not None and (steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-4 * steps):
             raise ValueError(
                 f"sensors.rate ({self.sensors.rate:g} Hz) gives a log period of {steps:.4g} "
                 f"physics steps of simulation.dt ({dt:g} s): it must be a whole number of "
@@ -764,6 +765,7 @@ class Scenario(_Model):
         # bit-rock law holds up to 5, past any bit (typically 0.6-2.0: seed 7.6, Pessier & Fear)
         for i, f in enumerate(self.formations):
             mu = f.aggressiveness * self.bit.aggressiveness
+            # 1e-12 relative: the round-off of the product, so that the bound itself is taken
             if mu * f.static_friction_ratio > MAX_BIT_FRICTION * (1.0 + 1e-12):
                 raise ValueError(
                     f"formations[{i}] '{f.name}': the bit's friction at rest, aggressiveness "
