@@ -80,6 +80,7 @@ def test_uniform_bounds_in_two_units_are_read_as_the_scenario_reads_them():
     # the high bound converted to the low one's unit: 3 Hz of a shaft is 180 rev/min (ISO
     # 80000-3, a turn a second), 2,000 psi is 13.79 MPa (NIST: 1 psi = 6894.757 Pa)
     spec = load_spec({**SPEC, "parameters": {"roadmap.0.rpm": {"uniform": ["100 rpm", "3 Hz"]}}})
+    # pytest's default 1e-6 relative: the conversion is exact but for rounding
     assert spec.parameters["roadmap.0.rpm"] == ("uniform", [100.0, pytest.approx(180.0), "rpm"])
     spec = load_spec(
         {**SPEC, "parameters": {"formations.0.ucs": {"uniform": ["10 MPa", "2000 psi"]}}}

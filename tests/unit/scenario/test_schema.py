@@ -363,6 +363,7 @@ def test_a_roadmap_flow_the_mwd_cannot_pulse_with_is_refused():
     assert "sensors.mwd_min_flow" in said
     # an MWD that pulses with less takes it (a slim tool's 150 L/min)
     data["sensors"] = {**data.get("sensors", {}), "mwd_min_flow": "150 L/min"}
+    # 150 L/min is 150 / 60,000 m^3/s; pytest's default 1e-6 relative covers the rounding
     assert load_scenario(data).sensors.mwd_min_flow == pytest.approx(150.0 / 60e3)
 
 
@@ -389,6 +390,7 @@ def test_a_sensors_noise_and_bias_take_units():
     assert s.spp.noise == pytest.approx(50 * 6894.757293168, rel=1e-12)
     assert s.torque.noise == pytest.approx(100 * 0.3048 * 4.4482216152605, rel=1e-12)
     assert s.flow.noise == pytest.approx(2 * 3.785411784e-3 / 60.0, rel=1e-12)
+    # 1 cm is 0.01 m: pytest's default 1e-6 relative covers the rounding of the conversion
     assert s.block_position.noise == pytest.approx(0.01) and s.rpm.noise == 1.5
     # a force where a pressure goes is refused naming the field
     data["sensors"]["spp"] = {"noise": "50 kN"}
