@@ -350,6 +350,13 @@ def _check_kind(kind: str) -> str:
 _TURN_KINDS = frozenset({"rotary_speed", "rotary_acceleration", "rev_per_volume"})
 
 
+def _has_angle(unit) -> bool:
+    """Whether a pint unit has an angle in it (degrees, radians, turns): pint's root units
+    hold a radian (a pure number to its dimensions)."""
+    root = registry.get_root_units(unit)[1]
+    return "radian" in dict(registry.Quantity(1.0, root).unit_items())
+
+
 @lru_cache(maxsize=256)
 def _in_turns(unit: str, kind: str) -> str:
     """``unit`` as :func:`to_si` reads it for ``kind``: ``revolution * (unit)`` for a kind of
@@ -359,8 +366,7 @@ def _in_turns(unit: str, kind: str) -> str:
     src = _unit(unit)
     if src.dimensionality != _unit(KINDS[kind]).dimensionality:
         return unit  # the dimension's own error, said of the unit as written
-    root = registry.get_root_units(src)[1]
-    if "radian" in dict(registry.Quantity(1.0, root).unit_items()):
+    if _has_angle(src):
         return unit
     text = _normalise_unit(unit)
     return f"revolution * ({text})" if text else "revolution"
@@ -633,8 +639,7 @@ def _target_kind(to_unit: str) -> str | None:
     dst = _unit(to_unit)
     if dst.dimensionality == registry.dimensionless.dimensionality:
         # degrees and percent are both pure numbers to pint: an angle only if it is one
-        angle = "radian" in str((1 * dst).to_base_units().units)
-        return "angle" if angle else "dimensionless"
+        return "angle" if _has_angle(dst) else "dimensionless"
     kind = next(
         (k for k, u in KINDS.items() if u and _unit(u).dimensionality == dst.dimensionality),
         None,
