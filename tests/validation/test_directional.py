@@ -41,13 +41,19 @@ def drilled(tmp_path_factory):
     return run
 
 
-@pytest.mark.parametrize("name", ["default", "bent-motor"])
-def test_every_target_within_3_m(drilled, name):
-    s = drilled(name, "auto")  # the default driller: autodriller + optimiser + mitigation
+def assert_on_target(s):
+    """A run's summary reached TD, every target within 3 m, tortuosity under 3 deg/30 m."""
     assert s["td_reached"]
     # the issue's requirement with the default noise: closest approach to each centre <= 3 m
     assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
+    # 3 deg/30 m: the plan's own dls_max in both scenarios
     assert 0.0 < s["tortuosity_deg_per_30m"] < 3.0
+
+
+@pytest.mark.parametrize("name", ["default", "bent-motor"])
+def test_every_target_within_3_m(drilled, name):
+    # the default driller: autodriller + optimiser + mitigation
+    assert_on_target(drilled(name, "auto"))
 
 
 @pytest.mark.parametrize("name", ["default", "bent-motor"])
@@ -84,7 +90,5 @@ def test_steering_areas_hit_the_targets(drilled, name):
     # bent-motor well at 8.6 deg/30 m, a whole stand slid for 1.4 deg of error, T3 missed by
     # 10.8 m and 1,848 steps over a limit
     s = drilled(name, "auto", "areas")
-    assert s["td_reached"]
-    assert max(t["miss_distance_m"] for t in s["targets"]) <= 3.0, s["targets"]
-    assert 0.0 < s["tortuosity_deg_per_30m"] < 3.0
+    assert_on_target(s)
     assert s["limit_violations"] == 0
