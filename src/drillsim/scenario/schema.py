@@ -576,6 +576,8 @@ class RoadmapStep(_Model):
 
             if lo is not None and hi is not None and lo >= hi:
                 raise ValueError(f"{name}_min ({shown(lo)}) must be below {name}_max ({shown(hi)})")
+            # 1e-9 relative: the round-off of values written in other units (tonnes, klbf),
+            # so that a nominal written equal to its bound is taken
             if hi is not None and nominal > hi * (1 + 1e-9):
                 raise ValueError(f"{name} ({shown(nominal)}) is above {name}_max ({shown(hi)})")
             if lo is not None and nominal < lo * (1 - 1e-9):
@@ -776,6 +778,8 @@ class Scenario(_Model):
                 )
         pumps = self.rig.pumps.max_flow
         mwd = self.sensors.mwd_min_flow
+        # 1e-9 relative: the round-off of a flow written in L/min or gpm and read in m^3/s, so
+        # that a roadmap flow written equal to a bound is taken
         for i, r in enumerate(self.roadmap):
             if r.flow_rate > pumps * (1.0 + 1e-9):
                 raise ValueError(
