@@ -31,13 +31,14 @@ import math
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim._validate import as_array, as_scalar
 from drillsim.automation.window import project_kernel, py_max, py_min
 
 __all__ = ["ExtremumSeeker"]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=CACHE, nogil=True)
 def seek_kernel(j, dt, lo0, lo1, hi0, hi1, eta, jref, t, x0, x1, e0, e1, inputs, omega_h,
                 omega_l, gain, aw, ar, wob_lo, wob_hi, rpm_lo, rpm_hi, floor_wob, floor_rpm,
                 learned, margin):  # fmt: skip

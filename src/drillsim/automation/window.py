@@ -23,6 +23,7 @@ import math
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim.dynamics import BitRockFriction, lumped_model, severity_grid
 
 __all__ = ["OperatingWindow", "floor_kernel", "predicted_rpm_floor", "project_kernel"]
@@ -99,20 +100,20 @@ def predicted_rpm_floor(
 # the methods are their reference, and a test holds the two to the same bits.
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=CACHE, inline="always")
 def py_max(a, b):
     """Python's ``max(a, b)`` of two floats: ``a`` unless ``b`` is larger (the first of
     equal values, NaN kept where Python keeps it)."""
     return b if b > a else a
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=CACHE, inline="always")
 def py_min(a, b):
     """Python's ``min(a, b)`` of two floats: ``a`` unless ``b`` is smaller."""
     return b if b < a else a
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=CACHE, nogil=True)
 def floor_kernel(wob, rpm_lo, floor_wob, floor_rpm, learned, margin):
     """:meth:`OperatingWindow.rpm_floor` compiled [rev/min]: ``wob`` [N], the box's
     ``rpm_lo`` [rev/min], the predicted floor's grid ``floor_wob`` [N] and ``floor_rpm``
@@ -147,7 +148,7 @@ def floor_kernel(wob, rpm_lo, floor_wob, floor_rpm, learned, margin):
     return floor
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=CACHE, nogil=True)
 def project_kernel(
     wob, rpm, aw, ar, wob_lo, wob_hi, rpm_lo, rpm_hi, floor_wob, floor_rpm, learned, margin
 ):

@@ -29,6 +29,7 @@ import math
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim.directional.toolface import MAGNETIC_TOOLFACE_BELOW, toolface_frame
 
 __all__ = ["advance_direction", "tool_response_rates", "turn_kernel"]
@@ -130,7 +131,7 @@ def advance_direction(tangent, ds, steering_ratio, dls_max, toolface, walk=0.0, 
 _COS_MAGNETIC = math.cos(math.radians(MAGNETIC_TOOLFACE_BELOW))
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=CACHE, error_model="numpy", inline="always")
 def turn_kernel(tx, ty, tz, length, steering_ratio, tool_dls, toolface, walk, drop):
     """:func:`advance_direction` over plain floats, compiled: the unit tangent (north, east,
     down) [-] after drilling ``length`` [m] from the unit tangent ``tx, ty, tz`` [-], at a

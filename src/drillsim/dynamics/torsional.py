@@ -42,6 +42,7 @@ import numba
 import numpy as np
 from scipy import linalg
 
+from drillsim._numba import CACHE
 from drillsim._validate import as_array, as_scalar
 from drillsim.dynamics.laws import RPM
 
@@ -91,7 +92,7 @@ class TorsionalResult:
     dt: float
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy", inline="always")
 def bit_kick(wb, applied, c_lin, jb, kick, stuck, bmode, ts, tk, ws, w_smooth):
     """The bit node's kick under its friction law: ``(speed [rad/s], stuck)`` after it.
 
@@ -133,7 +134,7 @@ def bit_kick(wb, applied, c_lin, jb, kick, stuck, bmode, ts, tk, ws, w_smooth):
     return w_new, False
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def simulate_kernel(J, K, C, CS, M, eps, surf, bit, dt, n_steps, every, th0, w0):
     # pragma: no cover - compiled; the same code runs uncompiled as simulate_kernel.py_func
     n = J.shape[0]
@@ -591,7 +592,7 @@ def bit_speed(chain: tuple, surface, bit, duration: float, sample_dt: float) -> 
 # fast a point as one at a time.
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def constant_speed_lanes_kernel(J, K, C, CS, w_set, bits, dt, n_steps, every):
     """Bit speeds of :func:`simulate_kernel` [rad/s] for a rigid spring 0 under constant
     speed without contact friction, one lane per (set speed ``w_set`` [rad/s], bit law row of

@@ -13,6 +13,7 @@ import math
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim.directional.response import turn_kernel
 from drillsim.trajectory import (
     Survey,
@@ -27,7 +28,7 @@ __all__ = ["STATION_SPACING", "Hole", "extend_kernel"]
 STATION_SPACING = 1.0
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def extend_kernel(tx, ty, tz, px, py, pz, length, steering_ratio, tool_dls, toolface, walk, drop):
     """One step of hole growth over plain floats: the new unit tangent and position.
 

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim._validate import as_array, as_scalar
 from drillsim.drillstring import DrillString, G
 from drillsim.hydraulics.bingham import LAMINAR, STATIC, TURBULENT
@@ -188,7 +189,7 @@ def cuttings_hydrostatic(concentration, cuttings_density, mud_density, vertical_
     return float(out) if out.ndim == 0 else out
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def _bingham_loss_scalar(geometry_pipe, q, area, dh, length, rho, eta, tau0, k):
     """One channel of :func:`drillsim.hydraulics.bingham._flow`, compiled (same equations)."""
     if q <= 0.0 or length <= 0.0:
@@ -224,7 +225,7 @@ def _bingham_loss_scalar(geometry_pipe, q, area, dh, length, rho, eta, tau0, k):
     return 4.0 * tw * length / dh, v, 0
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def circulation_kernel(
     q, rho, eta, tau0, length, pipe_id, pipe_od, hole, roughness, tj_od, tj_id, joint_length
 ):  # pragma: no cover - compiled
@@ -255,7 +256,7 @@ def circulation_kernel(
     return out
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def _block_sum(a, lo, n):  # pragma: no cover - compiled
     # numpy's pairwise summation of at most 128 values: a plain loop from 0 under 8, eight
     # interleaved partial sums combined in pairs, then the remainder
@@ -283,7 +284,7 @@ def _block_sum(a, lo, n):  # pragma: no cover - compiled
     return res
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def pairwise_sum(a, lo, n):  # pragma: no cover - compiled
     """``numpy.add.reduce(a[lo:lo + n])`` to the last bit: numpy's pairwise summation of
     float64 (``pairwise_sum`` in numpy's ``_core/src/umath/loops_utils.h.src``: blocks of up
@@ -322,7 +323,7 @@ def pairwise_sum(a, lo, n):  # pragma: no cover - compiled
     return ret
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def loss_sums(out):  # pragma: no cover - compiled
     """The sums of :func:`circulation_kernel`'s pipe, tool-joint-in, annulus and
     tool-joint-out losses [Pa], as numpy sums them."""
@@ -335,7 +336,7 @@ def loss_sums(out):  # pragma: no cover - compiled
     )
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def circulation_sums_kernel(
     q, rho, eta, tau0, length, pipe_id, pipe_od, hole, roughness, tj_od, tj_id, joint_length
 ):  # pragma: no cover - compiled
@@ -348,7 +349,7 @@ def circulation_sums_kernel(
     )
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def standpipe_kernel(
     q,
     rop,
@@ -393,7 +394,7 @@ def standpipe_kernel(
     return string + tj_in + annulus + tj_out + surface + drive + bit + cut
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy", inline="always")
 def _pump_margin(x, max_pressure, max_power, rop, system):  # pragma: no cover - compiled
     """The pressure left under the pumps' tighter limit at flow ``x`` [Pa]: >= 0 where it
     fits (``margin`` of :meth:`drillsim.equipment.MudPumps.limit_flow`)."""
@@ -401,7 +402,7 @@ def _pump_margin(x, max_pressure, max_power, rop, system):  # pragma: no cover -
     return (max_pressure if x <= 0.0 else min(max_pressure, max_power / x)) - p
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def flow_search_kernel(
     near, q, tol, max_evals, max_pressure, max_power, rop, system
 ):  # pragma: no cover - compiled

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim._validate import as_scalar, per_course
 from drillsim.trajectory.survey import _check_stations, _tangent
 
@@ -136,7 +137,7 @@ def course_geometry(inc, azi):
     return (a * a).sum(1), (a * g).sum(1), (g * g).sum(1), cos_m
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def geometry_kernel(inc, azi):  # pragma: no cover - compiled twin of course_geometry
     nc = inc.shape[0] - 1
     aa = np.empty(nc)
@@ -165,7 +166,7 @@ def geometry_kernel(inc, azi):  # pragma: no cover - compiled twin of course_geo
     return aa, ag, gg, cz
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy", inline="always")
 def _course(f, m, k, md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating):
     # pragma: no cover - compiled; one course of the bottom-up recursion, shared by the kernels
     wk = w[k] * (md[k + 1] - md[k])
@@ -177,7 +178,7 @@ def _course(f, m, k, md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating):
     return f, m, fn
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def td_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
     # pragma: no cover - compiled; torque_drag_reference is the readable twin
     nc = md.shape[0] - 1
@@ -195,7 +196,7 @@ def td_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bi
     return tension, torque, normal
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def td_surface_kernel(md, aa, ag, gg, cos_m, w, mu, r, corr, sign, rotating, f_bit, m_bit):
     """``td_kernel``'s tension and torque at the surface alone [N, N.m], the same recursion
     without the three arrays it fills and returns (the simulator's per-step hookload and

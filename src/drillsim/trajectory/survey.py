@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from drillsim._numba import CACHE
 from drillsim._validate import as_array, as_scalar, require_increasing
 
 __all__ = [
@@ -177,7 +178,7 @@ def minimum_curvature_reference(md, inc, azi):
     return half * s[:, 2], half * s[:, 0], half * s[:, 1], beta
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy", inline="always")
 def _course_factors(nd2, ns2):  # pragma: no cover - compiled
     """Ratio factor and dogleg [rad] of a course from ``|t2 - t1|^2`` and ``|t2 + t1|^2``.
 
@@ -195,7 +196,7 @@ def _course_factors(nd2, ns2):  # pragma: no cover - compiled
     return 2.0 * x / beta, beta
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 def mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - compiled
     """One pass: input checks, positions, DLS [deg/30 m] and wrapped azimuth.
 
@@ -251,7 +252,7 @@ def mincurve_kernel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover - co
 PARALLEL_FROM = 20_000
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
+@numba.njit(cache=CACHE, nogil=True, parallel=True, error_model="numpy")
 def mincurve_kernel_parallel(md, inc, azi, tvd0, north0, east0):  # pragma: no cover
     """The same computation as :func:`mincurve_kernel` in three passes for many stations.
 
