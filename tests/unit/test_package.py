@@ -37,3 +37,12 @@ def test_an_unknown_attribute_is_an_attribute_error_naming_it():
         drillsim.no_such_thing
     # and hasattr, which relies on AttributeError, says no rather than raising
     assert not hasattr(drillsim, "no_such_thing")
+
+
+def test_the_license_is_declared_as_an_spdx_expression():
+    # PEP 639: setuptools deprecates the older table form (``license = {text = ...}``) and
+    # says builds that use it stop being supported after 2027-02-18; the metadata pip wrote
+    # carries the expression and the license file
+    meta = importlib.metadata.metadata("drillsim")
+    assert meta["License-Expression"] == "Apache-2.0"
+    assert "LICENSE" in (meta.get_all("License-File") or [])
