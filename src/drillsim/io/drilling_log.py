@@ -422,7 +422,7 @@ def _read_csv(path: Path, text: str):
         if units_row is not None and units_row[i].strip():
             unit = units_row[i].strip()
         raw = [r[i].strip() for r in body]
-        nums = pd.to_numeric(pd.Series(raw).replace("", np.nan), errors="coerce")
+        nums = pd.to_numeric(pd.Series(raw), errors="coerce")  # an empty field is NaN
         if nums.notna().sum() == sum(1 for x in raw if x != ""):
             vals = nums.to_numpy(dtype=float)
         else:
