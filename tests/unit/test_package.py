@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import importlib.metadata
+import re
 import subprocess
 import sys
+import tomllib
 
 import pytest
 
 import drillsim
+from tests.conftest import ROOT
 
 
 def test_the_version_is_the_installed_distributions():
@@ -46,3 +49,35 @@ def test_the_license_is_declared_as_an_spdx_expression():
     meta = importlib.metadata.metadata("drillsim")
     assert meta["License-Expression"] == "Apache-2.0"
     assert "LICENSE" in (meta.get_all("License-File") or [])
+
+
+#: left to the resolver in the oldest-versions run (the test extras need newer ones)
+UNPINNED = {"pydantic", "rich"}
+
+
+def _release(version: str) -> tuple[int, ...]:
+    """``"2.0"`` and ``"2.0.0"`` name the same release."""
+    parts = [int(x) for x in version.split(".")]
+    return tuple(parts + [0] * (3 - len(parts)))
+
+
+def test_the_oldest_versions_ci_runs_on_are_the_declared_lower_bounds():
+    # .ci/run runs the fast suite with .ci/minimum-versions.txt as constraints: a lower bound
+    # raised or lowered in pyproject.toml without it would claim support nobody tested
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    lower = {}
+    for dep in deps:
+        m = re.fullmatch(r"([A-Za-z0-9_.-]+)>=([0-9][0-9.]*)", dep)
+        assert m, f"{dep!r}: each dependency is written name>=lowest"
+        lower[m[1].lower()] = m[2]
+    pins = {}
+    for line in (ROOT / ".ci" / "minimum-versions.txt").read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, _, version = line.partition("==")
+            pins[name.strip().lower()] = version.strip()
+    assert set(pins) == set(lower) - UNPINNED
+    for name, version in pins.items():
+        assert _release(version) == _release(lower[name]), (
+            f"{name}: pyproject.toml says >={lower[name]}, the oldest-versions run pins {version}"
+        )
