@@ -25,6 +25,10 @@ import pytest
 import drillsim
 from drillsim.directional.response import advance_direction
 
+pytestmark = pytest.mark.skipif(
+    not hasattr(os, "getuid"), reason="read-only folders are made by POSIX modes or mounts here"
+)
+
 # an inclined tangent (45 deg, azimuth 30 deg), one metre at half steering with a 6 deg/30 m
 # tool, toolface 40 deg
 TANGENT = (0.5**0.5 * np.cos(np.radians(30.0)), 0.5**0.5 * np.sin(np.radians(30.0)), 0.5**0.5)
