@@ -45,6 +45,7 @@ import pandas as pd
 import yaml
 
 from drillsim import units
+from drillsim._text import read_text
 from drillsim.scenario import builtin_names, load_scenario, scenario_yaml
 
 __all__ = ["SweepSpec", "load_spec", "plan_runs", "read_results", "run_one", "run_sweep"]
@@ -82,7 +83,7 @@ def _is_folder(path) -> bool:
 def _read_yaml(path: Path, what: str):
     """A YAML file's data; a :class:`SweepError` naming the file where it cannot be read."""
     try:
-        return yaml.safe_load(path.read_text(encoding="utf-8"))
+        return yaml.safe_load(read_text(path))  # UTF-8, or as its byte-order mark says
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise SweepError(f"the {what} {str(path)!r} cannot be read: {exc}") from None
     except OSError as exc:

@@ -18,7 +18,7 @@ SRC = Path(drillsim.__file__).parent
 
 #: Lowest first. A module may import its own top-level package and anything in a lower layer.
 LAYERS = (
-    ("drillsim._numba", "drillsim._validate", "drillsim.units"),
+    ("drillsim._numba", "drillsim._text", "drillsim._validate", "drillsim.units"),
     (
         "drillsim.drillstring",
         "drillsim.wellbore",

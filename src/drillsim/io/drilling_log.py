@@ -38,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from drillsim import units
+from drillsim._text import read_text
 from drillsim.interface import CHANNELS
 
 __all__ = ["ALIASES", "LOG_CHANNELS", "DrillingLog", "LogError", "read_drilling_log"]
@@ -543,10 +544,11 @@ def read_drilling_log(
             f".xml); got {format or first.suffix!r}"
         )
     if fmt == "csv":
+        # UTF-8 or UTF-16 as the byte-order mark says; older rig software writes Latin-1
         try:
-            text = first.read_text(encoding="utf-8-sig")
-        except UnicodeDecodeError:
-            text = first.read_text(encoding="latin-1")
+            text = read_text(first, fallback="latin-1")
+        except UnicodeDecodeError as exc:  # a mark, and bytes the mark's codec cannot read
+            raise LogError(f"{first}: cannot be read as text: {exc}") from None
         cols = _read_csv(first, text)
     index_column = None
     if fmt == "las":

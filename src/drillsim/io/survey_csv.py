@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim import units
+from drillsim._text import read_text
 from drillsim.trajectory.survey import Survey, minimum_curvature
 
 __all__ = ["read_survey_csv"]
@@ -105,11 +106,21 @@ def read_survey_csv(
     Raises
     ------
     ValueError
-        If a required column is missing, a value is not a number, or a unit is unknown.
+        If a required column is missing, a value is not a number, a unit is unknown, or the
+        file is not text (UTF-8, or UTF-16 with a byte-order mark).
     """
     path = Path(path)
-    with path.open(encoding="utf-8-sig") as fh:
-        lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    try:
+        text = read_text(path)  # UTF-8, or UTF-16 as its byte-order mark says
+    except UnicodeDecodeError as exc:
+        raise ValueError(
+            f"{path}: cannot be read as text: {exc}; save it as UTF-8 (or UTF-16 with a BOM)"
+        ) from None
+    lines = [
+        ln
+        for ln in text.splitlines(keepends=True)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     if not lines:
         raise ValueError(f"{path}: no header line")
     header = lines[0]

@@ -10,6 +10,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from drillsim._text import read_text
 from drillsim.scenario.schema import Scenario
 
 __all__ = [
@@ -180,9 +181,14 @@ def load_scenario(source) -> Scenario:
                     str(path), [("(file)", "is a folder, not a scenario file (YAML or JSON)")]
                 )
             try:
-                text = path.read_text(encoding="utf-8")
+                text = read_text(path)  # UTF-8, or as its byte-order mark says (UTF-16)
                 data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
-            except (yaml.YAMLError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+            except UnicodeDecodeError as exc:
+                raise ScenarioError(
+                    str(path),
+                    [("(file)", f"cannot be read: {exc}; save it as UTF-8 (or UTF-16 with a BOM)")],
+                ) from None
+            except (yaml.YAMLError, json.JSONDecodeError) as exc:
                 raise ScenarioError(str(path), [("(file)", f"cannot be read: {exc}")]) from None
             except OSError as exc:  # no permission, a device, a file gone since
                 raise ScenarioError(

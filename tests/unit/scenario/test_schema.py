@@ -121,7 +121,7 @@ def test_a_folder_or_an_unreadable_path_is_a_scenario_error(tmp_path, monkeypatc
     def refused(self, *args, **kwargs):
         raise PermissionError(errno.EACCES, "Permission denied", str(self))
 
-    monkeypatch.setattr(Path, "read_text", refused)
+    monkeypatch.setattr(Path, "read_bytes", refused)
     with pytest.raises(ScenarioError, match="cannot be read: Permission denied"):
         load_scenario(a_file)
 

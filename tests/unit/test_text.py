@@ -1,0 +1,119 @@
+"""drillsim._text through the readers that use it: files as Windows tools write them.
+
+The encoded bytes come from Python's codecs, the way each tool writes the text: Windows
+PowerShell 5's ``>`` (UTF-16 LE with a byte-order mark, CRLF line ends), Notepad's "UTF-16 BE",
+Excel's "CSV UTF-8" (UTF-8 with a mark), UTF-32 with a mark, and Latin-1 without one.
+"""
+
+from __future__ import annotations
+
+import codecs
+import dataclasses
+import json
+
+import pytest
+import yaml
+
+from drillsim.io import read_survey_csv
+from drillsim.io.drilling_log import LogError, read_drilling_log
+from drillsim.scenario import ScenarioError, load_scenario, scenario_yaml
+from drillsim.sweep import load_spec
+
+
+def _crlf(text: str) -> str:
+    return text.replace("\n", "\r\n")
+
+
+#: (name, bytes of a text as that tool writes it)
+WRITERS = {
+    "powershell-5 (utf-16 le, bom, crlf)": lambda t: (
+        codecs.BOM_UTF16_LE + _crlf(t).encode("utf-16-le")
+    ),
+    "utf-16 be, bom": lambda t: codecs.BOM_UTF16_BE + t.encode("utf-16-be"),
+    "utf-8, bom, crlf": lambda t: codecs.BOM_UTF8 + _crlf(t).encode("utf-8"),
+    "utf-32 le, bom": lambda t: codecs.BOM_UTF32_LE + t.encode("utf-32-le"),
+    "old mac (utf-8, cr)": lambda t: t.replace("\n", "\r").encode("utf-8"),
+}
+
+
+@pytest.mark.parametrize("writer", WRITERS, ids=list(WRITERS))
+def test_a_scenario_written_by_a_windows_tool_reads_as_the_utf8_one(tmp_path, writer):
+    # before: "cannot be read: 'utf-8' codec can't decode byte 0xff in position 0"
+    p = tmp_path / "my.yaml"
+    p.write_bytes(WRITERS[writer](scenario_yaml("short")))
+    assert load_scenario(p) == load_scenario("short")
+
+
+def test_a_json_scenario_with_a_utf8_mark_reads(tmp_path):
+    # json.loads refuses a text that starts with the mark ("Unexpected UTF-8 BOM")
+    p = tmp_path / "my.json"
+    p.write_bytes(codecs.BOM_UTF8 + json.dumps(yaml.safe_load(scenario_yaml("short"))).encode())
+    assert load_scenario(p) == load_scenario("short")
+
+
+def test_a_scenario_in_latin1_is_refused_with_what_to_do(tmp_path):
+    p = tmp_path / "my.yaml"
+    p.write_bytes(scenario_yaml("short").replace("short", "Sørvest", 1).encode("latin-1"))
+    with pytest.raises(ScenarioError, match="save it as UTF-8") as err:
+        load_scenario(p)
+    assert "my.yaml" in str(err.value) and "position" in str(err.value)
+
+
+SURVEY = "MD [m],Inc [deg],Azi [deg]\n0,0,0\n500,10,45\n1000,30,50\n"
+
+
+@pytest.mark.parametrize("writer", WRITERS, ids=list(WRITERS))
+def test_a_survey_csv_written_by_a_windows_tool_reads_as_the_utf8_one(tmp_path, writer):
+    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
+    plain.write_bytes(SURVEY.encode("utf-8"))
+    other.write_bytes(WRITERS[writer](SURVEY))
+    a, b = read_survey_csv(plain), read_survey_csv(other)
+    assert a.md.tolist() == b.md.tolist() and a.tvd.tolist() == b.tvd.tolist()
+    assert b.md[-1] == 1000.0
+
+
+LOG = "DEPT,HKLD,SWOB\nm,kN,kN\n1000,200,20\n1001,201,21\n"
+
+
+@pytest.mark.parametrize("writer", WRITERS, ids=list(WRITERS))
+def test_a_drilling_log_written_by_a_windows_tool_reads_as_the_utf8_one(tmp_path, writer):
+    # before: a UTF-16 log was read as Latin-1, its header "ÿþD\x00E\x00..." matching nothing
+    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
+    plain.write_bytes(LOG.encode("utf-8"))
+    other.write_bytes(WRITERS[writer](LOG))
+    a, b = read_drilling_log(plain), read_drilling_log(other)
+    assert b.values("hookload").tolist() == a.values("hookload").tolist() == [200e3, 201e3]
+
+
+def test_a_latin1_drilling_log_still_reads(tmp_path):
+    # older rig software: Latin-1 without a mark, a degree sign in a header
+    p = tmp_path / "old.csv"
+    p.write_bytes("DEPT,HKLD,SWOB,Comment\nm,kN,kN,-\n1000,200,20,Sørvest 30°\n".encode("latin-1"))
+    assert read_drilling_log(p).values("hookload").tolist() == [200e3]
+
+
+def test_a_sweep_spec_written_by_powershell_reads(tmp_path):
+    spec = {
+        "name": "süd",
+        "scenario": "short",
+        "samples": 2,
+        "seed": 1,
+        "parameters": {"mud.density": {"choice": ["1.15 sg", "1.2 sg"]}},
+    }
+    p = tmp_path / "spec.yaml"
+    text = yaml.safe_dump(spec, allow_unicode=True)
+    p.write_bytes(WRITERS["powershell-5 (utf-16 le, bom, crlf)"](text))
+    got = load_spec(p)
+    assert got.source == p  # where it was read from; the rest as the same spec given as data
+    assert dataclasses.replace(got, source=None) == load_spec(spec)
+
+
+def test_a_truncated_utf16_file_is_an_error_naming_it(tmp_path):
+    # a byte-order mark, then an odd number of bytes: not UTF-16 (found by the log's fuzz test)
+    p = tmp_path / "cut.csv"
+    p.write_bytes(WRITERS["powershell-5 (utf-16 le, bom, crlf)"](LOG)[:-1])
+    with pytest.raises(LogError, match=r"cut\.csv: cannot be read as text"):
+        read_drilling_log(p)
+    p.write_bytes(WRITERS["powershell-5 (utf-16 le, bom, crlf)"](SURVEY)[:-1])
+    with pytest.raises(ValueError, match=r"cut\.csv: cannot be read as text.*save it as UTF-8"):
+        read_survey_csv(p)
