@@ -117,3 +117,27 @@ def test_a_truncated_utf16_file_is_an_error_naming_it(tmp_path):
     p.write_bytes(WRITERS["powershell-5 (utf-16 le, bom, crlf)"](SURVEY)[:-1])
     with pytest.raises(ValueError, match=r"cut\.csv: cannot be read as text.*save it as UTF-8"):
         read_survey_csv(p)
+
+
+def test_a_log_from_a_spreadsheet_in_a_decimal_comma_locale_reads(tmp_path):
+    # Excel in a Norwegian or German locale saves "CSV" with semicolons and decimal commas,
+    # and "Unicode text" as UTF-16 with tabs: both read as the comma-separated file
+    plain = tmp_path / "plain.csv"
+    plain.write_bytes(b"DEPT,HKLD,SWOB\nm,kN,kN\n1000.5,200.25,20\n1001.5,201,-2.5e1\n")
+    semicolons = tmp_path / "semicolons.csv"
+    semicolons.write_bytes(
+        "DEPT;HKLD;SWOB\r\nm;kN;kN\r\n1000,5;200,25;20\r\n1001,5;201;-2,5e1\r\n".encode("cp1252")
+    )
+    tabs = tmp_path / "tabs.txt"
+    tabs.write_bytes(
+        WRITERS["powershell-5 (utf-16 le, bom, crlf)"](
+            "DEPT\tHKLD\tSWOB\nm\tkN\tkN\n1000,5\t200,25\t20\n1001,5\t201\t-2,5e1\n"
+        )
+    )
+    want = read_drilling_log(plain)
+    assert want.values("hookload").tolist() == [200.25e3, 201e3]  # the file's numbers, in N
+    for p in (semicolons, tabs):
+        got = read_drilling_log(p, format="csv")
+        assert got.position.tolist() == want.position.tolist()
+        for channel in ("hookload", "wob_surface"):
+            assert got.values(channel).tolist() == want.values(channel).tolist()

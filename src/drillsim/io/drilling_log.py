@@ -394,9 +394,31 @@ def _is_number(text: str) -> bool:
     return True
 
 
+#: A number written with a decimal comma, as a spreadsheet in a continental-European locale
+#: writes it ("1000,5"; no thousands separators).
+_DECIMAL_COMMA = re.compile(r"[+-]?\d+,\d+(?:[eE][+-]?\d+)?")
+
+
+def _delimiter(text: str) -> str:
+    """The header line's separator: the one of ``,`` ``;`` and tab it holds most of (a comma
+    on a tie). A spreadsheet in a locale whose decimal mark is the comma writes ``;``, and
+    Excel's "Unicode text" a tab."""
+    header = next((line for line in text.splitlines() if line.strip()), "")
+    counts = {d: header.count(d) for d in (",", ";", "\t")}
+    best = max(counts, key=counts.get)
+    return best if counts[best] > counts[","] else ","
+
+
 def _read_csv(path: Path, text: str):
-    rows = list(csv.reader(io.StringIO(text)))
+    delimiter = _delimiter(text)
+    rows = list(csv.reader(io.StringIO(text), delimiter=delimiter))
     rows = [r for r in rows if r and any(c.strip() for c in r)]
+    if delimiter != "," and rows:
+        # with another separator, the comma in a number is its decimal mark
+        rows = [rows[0]] + [
+            [c.strip().replace(",", ".") if _DECIMAL_COMMA.fullmatch(c.strip()) else c for c in r]
+            for r in rows[1:]
+        ]
     if len(rows) < 2:
         raise LogError(f"{path}: a CSV log needs a header row and at least one data row")
     header = rows[0]
@@ -488,7 +510,10 @@ def read_drilling_log(
     ----------
     path : str or Path or list
         A ``.csv``, ``.las`` or WITSML ``.xml`` file (several WITSML chunks of one log: a list
-        of files, or a folder of them).
+        of files, or a folder of them). A CSV is separated by commas, semicolons or tabs (the
+        header's most common); with semicolons or tabs a number's comma is its decimal mark
+        (``1000,5``), as a spreadsheet in such a locale writes it. UTF-8, or UTF-16 with a
+        byte-order mark; Latin-1 where neither reads.
     format : {"csv", "las", "witsml"}, optional
         The file's format; by its suffix if not given.
     index : {"time", "depth"}, optional
