@@ -10,9 +10,14 @@ default > my.yaml``), Notepad's and Excel's "Unicode" -- and UTF-8 with one (Not
 from __future__ import annotations
 
 import codecs
+import re
 from pathlib import Path
 
-__all__ = ["read_text"]
+__all__ = ["decimal_point", "read_text"]
+
+#: A number written with a decimal comma, as a spreadsheet in a continental-European locale
+#: writes it ("1000,5"; no thousands separators).
+_DECIMAL_COMMA = re.compile(r"[+-]?\d+,\d+(?:[eE][+-]?\d+)?")
 
 #: Byte-order marks and their codecs, the longer first (UTF-32 LE's begins with UTF-16 LE's).
 _BOMS = (
@@ -64,3 +69,14 @@ def read_text(path, fallback: str | None = None) -> str:
                 raise
             text = data.decode(fallback)
     return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def decimal_point(cell: str) -> str:
+    """A table cell with its decimal comma made a point (``"1000,5"`` -> ``"1000.5"``), for a
+    table whose separator is not the comma; any other cell as it is.
+
+    >>> decimal_point(" -2,5e1 "), decimal_point("1,000,000"), decimal_point("Sørvest")
+    ('-2.5e1', '1,000,000', 'Sørvest')
+    """
+    text = cell.strip()
+    return text.replace(",", ".") if _DECIMAL_COMMA.fullmatch(text) else cell

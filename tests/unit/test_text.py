@@ -141,3 +141,22 @@ def test_a_log_from_a_spreadsheet_in_a_decimal_comma_locale_reads(tmp_path):
         assert got.position.tolist() == want.position.tolist()
         for channel in ("hookload", "wob_surface"):
             assert got.values(channel).tolist() == want.values(channel).tolist()
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "MD [m];Inc [deg];Azi [deg]\n0;0;0\n500,5;10,25;45\n1000;30;50,5\n",
+        "MD [m]\tInc [deg]\tAzi [deg]\n0\t0\t0\n500,5\t10,25\t45\n1000\t30\t50,5\n",
+        "MD Inc Azi\nm deg deg\n0 0 0\n500,5 10,25 45\n1000 30 50,5\n",
+    ],
+    ids=["semicolons", "tabs", "blanks"],
+)
+def test_a_survey_with_decimal_commas_reads_as_the_comma_separated_one(tmp_path, text):
+    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
+    plain.write_text("MD [m],Inc [deg],Azi [deg]\n0,0,0\n500.5,10.25,45\n1000,30,50.5\n")
+    other.write_text(text)
+    a, b = read_survey_csv(plain), read_survey_csv(other)
+    assert b.md.tolist() == a.md.tolist() == [0.0, 500.5, 1000.0]
+    assert b.inc.tolist() == a.inc.tolist() and b.azi.tolist() == a.azi.tolist()
+    assert b.tvd.tolist() == a.tvd.tolist()

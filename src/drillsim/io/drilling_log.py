@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 
 from drillsim import units
-from drillsim._text import read_text
+from drillsim._text import decimal_point, read_text
 from drillsim.interface import CHANNELS
 
 __all__ = ["ALIASES", "LOG_CHANNELS", "DrillingLog", "LogError", "read_drilling_log"]
@@ -394,11 +394,6 @@ def _is_number(text: str) -> bool:
     return True
 
 
-#: A number written with a decimal comma, as a spreadsheet in a continental-European locale
-#: writes it ("1000,5"; no thousands separators).
-_DECIMAL_COMMA = re.compile(r"[+-]?\d+,\d+(?:[eE][+-]?\d+)?")
-
-
 def _delimiter(text: str) -> str:
     """The header line's separator: the one of ``,`` ``;`` and tab it holds most of (a comma
     on a tie). A spreadsheet in a locale whose decimal mark is the comma writes ``;``, and
@@ -415,10 +410,7 @@ def _read_csv(path: Path, text: str):
     rows = [r for r in rows if r and any(c.strip() for c in r)]
     if delimiter != "," and rows:
         # with another separator, the comma in a number is its decimal mark
-        rows = [rows[0]] + [
-            [c.strip().replace(",", ".") if _DECIMAL_COMMA.fullmatch(c.strip()) else c for c in r]
-            for r in rows[1:]
-        ]
+        rows = [rows[0]] + [[decimal_point(c) for c in r] for r in rows[1:]]
     if len(rows) < 2:
         raise LogError(f"{path}: a CSV log needs a header row and at least one data row")
     header = rows[0]

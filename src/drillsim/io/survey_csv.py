@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim import units
-from drillsim._text import read_text
+from drillsim._text import decimal_point, read_text
 from drillsim.trajectory.survey import Survey, minimum_curvature
 
 __all__ = ["read_survey_csv"]
@@ -92,7 +92,8 @@ def read_survey_csv(
         Unit of the inclination and azimuth columns (overrides the header).
     delimiter : str, optional
         Field separator; sniffed from the header line if not given (comma, semicolon, tab,
-        whitespace).
+        whitespace). With any but the comma, a number's comma is its decimal mark
+        (``500,5``), as a spreadsheet in such a locale writes it.
     tvd0, north0, east0 : float, optional
         Tie-in position [m]; by default the file's first tvd/north/east if present, else 0.
     name : str, optional
@@ -140,6 +141,11 @@ def read_survey_csv(
     if missing:
         raise ValueError(f"{path}: no column for {', '.join(missing)} in header {cols}")
     body = lines[1:]
+    if delimiter != ",":
+        # separated by semicolons, tabs or blanks: a number's comma is its decimal mark, as a
+        # spreadsheet in a locale whose decimal mark is the comma writes it
+        sep = delimiter if delimiter else None
+        body = [(delimiter or " ").join(decimal_point(c) for c in ln.split(sep)) for ln in body]
     first = body[0].split(delimiter) if body and delimiter else (body[0].split() if body else [])
 
     def _numeric(text):
