@@ -59,15 +59,20 @@ def test_a_scenario_in_latin1_is_refused_with_what_to_do(tmp_path):
     assert "my.yaml" in str(err.value) and "position" in str(err.value)
 
 
+def _read_both(tmp_path, text, writer, read):
+    """``read`` of ``text`` saved as UTF-8, and as ``writer`` writes it."""
+    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
+    plain.write_bytes(text.encode("utf-8"))
+    other.write_bytes(WRITERS[writer](text))
+    return read(plain), read(other)
+
+
 SURVEY = "MD [m],Inc [deg],Azi [deg]\n0,0,0\n500,10,45\n1000,30,50\n"
 
 
 @pytest.mark.parametrize("writer", WRITERS, ids=list(WRITERS))
 def test_a_survey_csv_written_by_a_windows_tool_reads_as_the_utf8_one(tmp_path, writer):
-    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
-    plain.write_bytes(SURVEY.encode("utf-8"))
-    other.write_bytes(WRITERS[writer](SURVEY))
-    a, b = read_survey_csv(plain), read_survey_csv(other)
+    a, b = _read_both(tmp_path, SURVEY, writer, read_survey_csv)
     assert a.md.tolist() == b.md.tolist() and a.tvd.tolist() == b.tvd.tolist()
     assert b.md[-1] == 1000.0
 
@@ -78,10 +83,7 @@ LOG = "DEPT,HKLD,SWOB\nm,kN,kN\n1000,200,20\n1001,201,21\n"
 @pytest.mark.parametrize("writer", WRITERS, ids=list(WRITERS))
 def test_a_drilling_log_written_by_a_windows_tool_reads_as_the_utf8_one(tmp_path, writer):
     # before: a UTF-16 log was read as Latin-1, its header "ÿþD\x00E\x00..." matching nothing
-    plain, other = tmp_path / "plain.csv", tmp_path / "other.csv"
-    plain.write_bytes(LOG.encode("utf-8"))
-    other.write_bytes(WRITERS[writer](LOG))
-    a, b = read_drilling_log(plain), read_drilling_log(other)
+    a, b = _read_both(tmp_path, LOG, writer, read_drilling_log)
     assert b.values("hookload").tolist() == a.values("hookload").tolist() == [200e3, 201e3]
 
 
