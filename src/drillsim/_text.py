@@ -1,19 +1,29 @@
-"""Text files as their byte-order mark says they are written: the scenario, sweep and log readers.
+"""Text files as their byte-order mark says they are written, and YAML and JSON that hold each
+key once: the scenario, sweep and log readers.
 
 A file is UTF-8 unless it starts with a byte-order mark. Windows tools write "Unicode" text as
 UTF-16 with one -- Windows PowerShell 5's ``>`` and ``Out-File`` (``drillsim scenario show
 default > my.yaml``), Notepad's and Excel's "Unicode" -- and UTF-8 with one (Notepad, Excel's
 "CSV UTF-8"). Line ends are read as Python's text mode reads them: ``\\r\\n`` and ``\\r`` are
 ``\\n``.
+
+YAML and JSON allow a mapping to hold a key once (YAML 1.2, 3.2.1.1; RFC 8259 says the
+names "SHOULD be unique"), and their Python readers keep the last of two silently: a
+scenario edited by adding ``density: 1.5 sg`` below the old line would drill with the new
+value and no word. :func:`load_yaml` and :func:`load_json` refuse the second, naming the key
+and both lines.
 """
 
 from __future__ import annotations
 
 import codecs
+import json
 import re
 from pathlib import Path
 
-__all__ = ["decimal_point", "read_text"]
+import yaml
+
+__all__ = ["DuplicateKeyError", "decimal_point", "load_json", "load_yaml", "read_text"]
 
 #: A number written with a decimal comma, as a spreadsheet in a continental-European locale
 #: writes it ("1000,5"; no thousands separators).
@@ -80,3 +90,72 @@ def decimal_point(cell: str) -> str:
     """
     text = cell.strip()
     return text.replace(",", ".") if _DECIMAL_COMMA.fullmatch(text) else cell
+
+
+class DuplicateKeyError(ValueError):
+    """A JSON object that holds a name twice (the message names it)."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key a mapping already holds."""
+
+
+def _unique_mapping(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue  # ``<<: *anchor``: the keys written beside it may override what it brings
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            first = seen.setdefault(key, key_node.start_mark)
+        except TypeError:  # unhashable: the base constructor says so
+            continue
+        if first is not key_node.start_mark:
+            raise yaml.constructor.ConstructorError(
+                "while reading a mapping",
+                node.start_mark,
+                f"found the key {key!r} a second time (first on line {first.line + 1}); a "
+                "mapping holds each key once -- remove one",
+                key_node.start_mark,
+            )
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def load_yaml(text: str):
+    """``yaml.safe_load(text)``, except that a mapping holding a key twice is refused.
+
+    Raises
+    ------
+    yaml.YAMLError
+        As :func:`yaml.safe_load`; a repeated key is a ``ConstructorError`` naming it and the
+        lines of both.
+
+    Examples
+    --------
+    >>> load_yaml("mud: {density: 1.2 sg}")
+    {'mud': {'density': '1.2 sg'}}
+    >>> load_yaml("mud:\\n  density: 1.2 sg\\n  density: 1.5 sg\\n")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    yaml.constructor.ConstructorError: while reading a mapping
+    ...found the key 'density' a second time (first on line 2)...
+    """
+    return yaml.load(text, Loader=_UniqueKeyLoader)
+
+
+def _unique_pairs(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise DuplicateKeyError(f"the key {key!r} is given twice in one object; remove one")
+        out[key] = value
+    return out
+
+
+def load_json(text: str):
+    """``json.loads(text)``, except that an object holding a name twice is refused
+    (:class:`DuplicateKeyError`, a ValueError naming it)."""
+    return json.loads(text, object_pairs_hook=_unique_pairs)

@@ -45,7 +45,7 @@ import pandas as pd
 import yaml
 
 from drillsim import units
-from drillsim._text import read_text
+from drillsim._text import load_yaml, read_text
 from drillsim.scenario import builtin_names, load_scenario, scenario_yaml
 
 __all__ = ["SweepSpec", "load_spec", "plan_runs", "read_results", "run_one", "run_sweep"]
@@ -83,7 +83,7 @@ def _is_folder(path) -> bool:
 def _read_yaml(path: Path, what: str):
     """A YAML file's data; a :class:`SweepError` naming the file where it cannot be read."""
     try:
-        return yaml.safe_load(read_text(path))  # UTF-8, or as its byte-order mark says
+        return load_yaml(read_text(path))  # by its byte-order mark; a key given twice refused
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise SweepError(f"the {what} {str(path)!r} cannot be read: {exc}") from None
     except OSError as exc:
@@ -104,7 +104,7 @@ def load_spec(spec) -> SweepSpec:
         data = _read_yaml(source, "sweep spec")
     elif isinstance(spec, str):
         try:
-            data = yaml.safe_load(spec)
+            data = load_yaml(spec)  # a key given twice is refused, not the last one kept
         except yaml.YAMLError as exc:
             raise SweepError(f"the sweep spec is not YAML: {exc}") from None
     else:

@@ -17,7 +17,7 @@ import yaml
 from drillsim.io import read_survey_csv
 from drillsim.io.drilling_log import LogError, read_drilling_log
 from drillsim.scenario import ScenarioError, load_scenario, scenario_yaml
-from drillsim.sweep import load_spec
+from drillsim.sweep import SweepError, load_spec
 
 
 def _crlf(text: str) -> str:
@@ -162,3 +162,60 @@ def test_a_survey_with_decimal_commas_reads_as_the_comma_separated_one(tmp_path,
     assert b.md.tolist() == a.md.tolist() == [0.0, 500.5, 1000.0]
     assert b.inc.tolist() == a.inc.tolist() and b.azi.tolist() == a.azi.tolist()
     assert b.tvd.tolist() == a.tvd.tolist()
+
+
+# -- a key given twice -------------------------------------------------------------------------
+
+
+def test_a_scenario_key_given_twice_is_refused_naming_it_and_both_lines(tmp_path):
+    # before: loaded, drilling with the second density and no word of the first
+    text = scenario_yaml("short").replace(
+        "mud: {density: 1.2 sg}", "mud:\n  density: 1.2 sg\n  density: 1.5 sg"
+    )
+    line = text.splitlines().index("  density: 1.2 sg") + 1
+    p = tmp_path / "edited.yaml"
+    p.write_text(text)
+    with pytest.raises(ScenarioError, match="'density' a second time") as err:
+        load_scenario(p)
+    assert f"first on line {line}" in str(err.value) and f"line {line + 1}" in str(err.value)
+
+
+def test_a_scenario_section_given_twice_is_refused(tmp_path):
+    p = tmp_path / "edited.yaml"
+    p.write_text(scenario_yaml("short") + "mud: {density: 1.6 sg}\n")
+    with pytest.raises(ScenarioError, match="'mud' a second time"):
+        load_scenario(p)
+
+
+def test_a_json_scenario_name_given_twice_is_refused(tmp_path):
+    data = yaml.safe_load(scenario_yaml("short"))
+    text = json.dumps(data)[:-1] + ', "mud": {"density": "1.6 sg"}}'
+    p = tmp_path / "edited.json"
+    p.write_text(text)
+    with pytest.raises(ScenarioError, match="'mud' is given twice"):
+        load_scenario(p)
+
+
+def test_a_merge_key_may_still_be_overridden(tmp_path):
+    # YAML's merge key brings an anchor's keys, which the keys beside it override: not a repeat
+    stage = "{from_md: 0 m, wob: 10 t, rpm: 150, flow_rate: 2200 L/min, rop_max: 90 m/h}"
+    text = scenario_yaml("short")
+    assert f"  - {stage}\n" in text
+    text = text.replace(
+        f"  - {stage}\n", f"  - &stage {stage}\n  - {{<<: *stage, from_md: 800 m, wob: 12 t}}\n"
+    )
+    p = tmp_path / "merged.yaml"
+    p.write_text(text)
+    first, second = load_scenario(p).roadmap
+    assert second.from_md == 800.0 and second.rpm == first.rpm == 150.0
+    # 12 t of weight is 12,000 kg x 9.80665 m/s^2 (standard gravity, the units layer's)
+    assert second.wob == pytest.approx(12e3 * 9.80665)
+
+
+def test_a_sweep_spec_key_given_twice_is_refused(tmp_path):
+    text = "name: t\nscenario: short\nsamples: 2\nsamples: 20\nparameters: {}\n"
+    p = tmp_path / "spec.yaml"
+    p.write_text(text)
+    for spec in (p, text):
+        with pytest.raises(SweepError, match="'samples' a second time"):
+            load_spec(spec)

@@ -10,7 +10,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from drillsim._text import read_text
+from drillsim._text import DuplicateKeyError, load_json, load_yaml, read_text
 from drillsim.scenario.schema import Scenario
 
 __all__ = [
@@ -182,13 +182,14 @@ def load_scenario(source) -> Scenario:
                 )
             try:
                 text = read_text(path)  # UTF-8, or as its byte-order mark says (UTF-16)
-                data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
+                # a key given twice is refused, not the last one kept
+                data = load_json(text) if path.suffix.lower() == ".json" else load_yaml(text)
             except UnicodeDecodeError as exc:
                 raise ScenarioError(
                     str(path),
                     [("(file)", f"cannot be read: {exc}; save it as UTF-8 (or UTF-16 with a BOM)")],
                 ) from None
-            except (yaml.YAMLError, json.JSONDecodeError) as exc:
+            except (yaml.YAMLError, json.JSONDecodeError, DuplicateKeyError) as exc:
                 raise ScenarioError(str(path), [("(file)", f"cannot be read: {exc}")]) from None
             except OSError as exc:  # no permission, a device, a file gone since
                 raise ScenarioError(
