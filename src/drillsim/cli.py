@@ -1091,7 +1091,7 @@ def convert(
     to: str = typer.Argument(..., help='Target unit, e.g. "sg".'),
 ) -> None:
     """Convert a quantity between units, read as a scenario file reads it (the units layer):
-    mixed fractions ("8 1/2 in", "8-1/2 in"), weights in mass units ("12 t" to klbf),
+    mixed fractions ("8 1/2 in", "8-1/2 in", "8½ in"), weights in mass units ("12 t" to klbf),
     gradients and densities into each other ("0.5 psi/ft" to sg)."""
     try:
         out = units.convert_quantity(quantity, to)

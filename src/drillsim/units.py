@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 from functools import lru_cache
 from numbers import Real
 
@@ -243,11 +244,29 @@ _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 # a comma between digits: a thousands separator or a decimal comma, which the number stops at
 _SEPARATOR = re.compile(r"^,\s*\d")
-# "8 1/2 in", "8-1/2 in", "13/32 in": the fractions of tubular and nozzle sizes (the hyphen
-# between the whole and the fraction is the usual US spelling: "12-1/4 in hole")
+# "8 1/2 in", "8-1/2 in", "13/32 in" (and "8½ in", read by _fraction): the fractions of tubular
+# and nozzle sizes (the hyphen between the whole and the fraction is the usual US spelling:
+# "12-1/4 in hole")
 _MIXED_FRACTION = re.compile(
     r"^\s*(?:([-+]?\d+)(?:\s+|\s*-\s*))?(\d+)\s*/\s*(\d+)(?![\d.])\s*(.*?)\s*$"
 )
+
+
+def _fraction(text: str):
+    """:data:`_MIXED_FRACTION`'s match of ``text``, with a Unicode vulgar fraction read as its
+    digits ("8½ in", "12¼ in", "⅜ in": bit and nozzle sizes as documents print them) and the
+    fraction slash as "/"."""
+    if not text.isascii():
+        out = []
+        for ch in text:
+            if unicodedata.name(ch, "").startswith("VULGAR FRACTION"):
+                # "<fraction> 0031 2044 0032": the numerator's digits, FRACTION SLASH, ...
+                codes = unicodedata.decomposition(ch).split()[1:]
+                out.append(" " + "".join(chr(int(c, 16)) for c in codes))
+            else:
+                out.append(ch)
+        text = "".join(out).replace("\u2044", "/")
+    return _MIXED_FRACTION.match(text)
 
 
 # Units written in capitals, as LAS headers and mud-logging exports write them ("KLBF", "PSI",
@@ -515,7 +534,7 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
         value = float(text)
         unit = default_unit if default_unit is not None else target
     else:
-        frac = _MIXED_FRACTION.match(str(text))
+        frac = _fraction(str(text))
         if frac is not None and int(frac.group(3)) == 0:
             raise UnitError(f"{kind}: {text!r} is a fraction over zero")
         if frac is not None:
@@ -586,10 +605,10 @@ def convert_quantity(text: str, to_unit: str) -> float:
     """Read a quantity as a scenario file does and give it in ``to_unit``.
 
     The same reader as the scenarios': mixed fractions (``"8 1/2 in"``, ``"8-1/2 in"``,
-    ``"13/32 in"``), a weight in mass units for a force (``"12 t"`` to ``klbf``), the drilling
-    aliases (``"35 kft-lbf"``). A pressure gradient and a density convert into each other under
-    standard gravity (``"0.5 psi/ft"`` to ``sg``; ``"1.2 sg"`` to ``kPa/m``), as mud weights
-    and pore gradients are written both ways.
+    ``"13/32 in"``, ``"8½ in"``), a weight in mass units for a force (``"12 t"`` to
+    ``klbf``), the drilling aliases (``"35 kft-lbf"``). A pressure gradient and a density
+    convert into each other under standard gravity (``"0.5 psi/ft"`` to ``sg``; ``"1.2 sg"``
+    to ``kPa/m``), as mud weights and pore gradients are written both ways.
 
     Examples
     --------
@@ -676,7 +695,7 @@ def assumed_unit(text: str, to_unit: str) -> str | None:
     True
     """
     s = str(text)
-    frac = _MIXED_FRACTION.match(s)
+    frac = _fraction(s)
     if frac is not None:
         if frac.group(4):
             return None

@@ -53,6 +53,12 @@ from drillsim import units
         # the hyphenated spelling of US tubular and hole sizes
         ("8-1/2 in", "diameter", 8.5 * 0.0254),
         ("12-1/4 in", "diameter", 12.25 * 0.0254),
+        # sizes as documents print them: a Unicode vulgar fraction, or the fraction slash
+        ("8\u00bd in", "diameter", 8.5 * 0.0254),
+        ("12 \u00bc in", "diameter", 12.25 * 0.0254),
+        ("\u215c in", "diameter", 3 / 8 * 0.0254),
+        ('17\u00bd"', "diameter", 17.5 * 0.0254),
+        ("9 5\u20448 in", "diameter", 9.625 * 0.0254),
         # the mud report's yield point, its pound a pound-force (API RP 13B-1)
         ("12 lb/100ft2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 lb/100 ft\u00b2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
