@@ -29,7 +29,7 @@ import warnings
 
 import numba
 
-__all__ = ["CACHE", "CACHE_FALLBACK"]
+__all__ = ["CACHE"]
 
 #: The folder's name in the temporary folder; the user's id is appended.
 _FOLDER = "drillsim-numba-cache"
@@ -86,10 +86,11 @@ def _private_folder() -> str | None:
     return path
 
 
-def _find_cache() -> tuple[bool, str | None]:
-    """``(cache on, the fallback folder set or None)``; sets ``NUMBA_CACHE_DIR`` to it."""
+def _find_cache() -> bool:
+    """Whether the kernels can be cached; sets ``NUMBA_CACHE_DIR`` to the fallback folder
+    where one is needed and found."""
     if _cache_found():
-        return True, None
+        return True
     if not os.environ.get("NUMBA_CACHE_DIR"):
         folder = _private_folder()
         if folder is not None:
@@ -99,7 +100,7 @@ def _find_cache() -> tuple[bool, str | None]:
                 # numba reads the variable again when it compiles, and child processes
                 # inherit it
                 os.environ["NUMBA_CACHE_DIR"] = folder
-                return True, folder
+                return True
             numba.config.CACHE_DIR = previous
     warnings.warn(
         "drillsim: numba finds no folder it can write to cache the compiled kernels in (not "
@@ -114,10 +115,9 @@ def _find_cache() -> tuple[bool, str | None]:
         RuntimeWarning,
         stacklevel=2,
     )
-    return False, None
+    return False
 
 
-#: Whether the kernels are cached (``cache=CACHE`` on every one of them).
-#: CACHE_FALLBACK: the folder in the temporary folder they are cached in, where numba found
-#: none of its own (None otherwise).
-CACHE, CACHE_FALLBACK = _find_cache()
+#: Whether the kernels are cached (``cache=CACHE`` on every one of them); the folder is
+#: ``NUMBA_CACHE_DIR`` where numba found none of its own.
+CACHE = _find_cache()
