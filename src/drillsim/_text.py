@@ -23,7 +23,14 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["DuplicateKeyError", "decimal_point", "load_json", "load_yaml", "read_text"]
+__all__ = [
+    "DuplicateKeyError",
+    "decimal_point",
+    "load_json",
+    "load_yaml",
+    "read_text",
+    "sniff_delimiter",
+]
 
 #: A number written with a decimal comma, as a spreadsheet in a continental-European locale
 #: writes it ("1000,5"; no thousands separators).
@@ -79,6 +86,21 @@ def read_text(path, fallback: str | None = None) -> str:
                 raise
             text = data.decode(fallback)
     return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def sniff_delimiter(header: str, default: str | None = ",") -> str | None:
+    """A table's separator, from its header line: the one of ``,`` ``;`` and tab it holds most
+    of (the comma on a tie), ``default`` where it holds none. A spreadsheet in a locale whose
+    decimal mark is the comma writes ``;``, and Excel's "Unicode text" a tab.
+
+    >>> sniff_delimiter("MD [m];Inc [deg];Azi [deg]"), sniff_delimiter("MD Inc Azi", None)
+    (';', None)
+    """
+    counts = {d: header.count(d) for d in (",", ";", "\t")}
+    best = max(counts, key=counts.get)
+    if counts[best] == 0:
+        return default
+    return best if counts[best] > counts[","] else ","
 
 
 def decimal_point(cell: str) -> str:

@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 
 from drillsim import units
-from drillsim._text import decimal_point, read_text
+from drillsim._text import decimal_point, read_text, sniff_delimiter
 from drillsim.interface import CHANNELS
 
 __all__ = ["ALIASES", "LOG_CHANNELS", "DrillingLog", "LogError", "read_drilling_log"]
@@ -394,21 +394,11 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def _delimiter(text: str) -> str:
-    """The header line's separator: the one of ``,`` ``;`` and tab it holds most of (a comma
-    on a tie). A spreadsheet in a locale whose decimal mark is the comma writes ``;``, and
-    Excel's "Unicode text" a tab."""
-    header = next((line for line in text.splitlines() if line.strip()), "")
-    counts = {d: header.count(d) for d in (",", ";", "\t")}
-    best = max(counts, key=counts.get)
-    return best if counts[best] > counts[","] else ","
-
-
 def _read_csv(path: Path, text: str):
-    delimiter = _delimiter(text)
-    rows = list(csv.reader(io.StringIO(text), delimiter=delimiter))
+    sep = sniff_delimiter(next((line for line in text.splitlines() if line.strip()), ""))
+    rows = list(csv.reader(io.StringIO(text), delimiter=sep))
     rows = [r for r in rows if r and any(c.strip() for c in r)]
-    if delimiter != "," and rows:
+    if sep != "," and rows:
         # with another separator, the comma in a number is its decimal mark
         rows = [rows[0]] + [[decimal_point(c) for c in r] for r in rows[1:]]
     if len(rows) < 2:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim import units
-from drillsim._text import decimal_point, read_text
+from drillsim._text import decimal_point, read_text, sniff_delimiter
 from drillsim.trajectory.survey import Survey, minimum_curvature
 
 __all__ = ["read_survey_csv"]
@@ -126,10 +126,7 @@ def read_survey_csv(
         raise ValueError(f"{path}: no header line")
     header = lines[0]
     if delimiter is None:
-        for cand in (",", ";", "\t"):
-            if cand in header:
-                delimiter = cand
-                break
+        delimiter = sniff_delimiter(header, None)  # None: fields between blanks
     cols = [c.strip() for c in (header.split(delimiter) if delimiter else header.split())]
     found: dict[str, tuple[int, str | None]] = {}
     for j, col in enumerate(cols):
@@ -144,8 +141,9 @@ def read_survey_csv(
     if delimiter != ",":
         # separated by semicolons, tabs or blanks: a number's comma is its decimal mark, as a
         # spreadsheet in a locale whose decimal mark is the comma writes it
-        sep = delimiter if delimiter else None
-        body = [(delimiter or " ").join(decimal_point(c) for c in ln.split(sep)) for ln in body]
+        body = [
+            (delimiter or " ").join(decimal_point(c) for c in ln.split(delimiter)) for ln in body
+        ]
     first = body[0].split(delimiter) if body and delimiter else (body[0].split() if body else [])
 
     def _numeric(text):
