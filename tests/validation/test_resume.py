@@ -166,6 +166,12 @@ def _kill_and_resume(folder, delay: float):
         "--driller",
         "roadmap",
         "--no-exports",
+        # paced: the short well's 21,112 simulated s take at least 5.3 s of wall time at
+        # 4,000x whatever the machine, so a kill within a second of the first checkpoint (1 s
+        # in) comes before the run's end; unpaced it drills in about 2 s on a quiet host, and
+        # the kill once came after it had finished. Pacing only sleeps: the numbers are the same
+        "--realtime",
+        "4000",
     ]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     db = folder / "drillsim.sqlite"
@@ -226,7 +232,7 @@ def test_sigkill_then_resume_gives_the_same_summary(reference, tmp_path):
     summary, log, _, _ = reference
     # a random moment of the run: within the first second after its first checkpoint (a
     # checkpoint every CHECKPOINT_EVERY = 1 s of wall time), so that the kill comes before the
-    # run's end however fast the machine drills the short well (about 4 s on two cores)
+    # run's end (paced to at least 5.3 s: _kill_and_resume)
     delay = float(np.random.default_rng().uniform(0.0, 1.0))
     got, before, after = _kill_and_resume(tmp_path, delay)
     assert _stable({k: v for k, v in got.items() if k != "outputs"}) == _stable(summary), delay
