@@ -270,10 +270,18 @@ class DirectionalDriller:
             except UnreachableTargetError as exc:
                 entry["replanned"] = False
                 entry["closest_approach_m"] = exc.closest_approach
-                # the planner numbers the targets it was given, the ones still ahead; the
-                # event numbers them as the well does (T3 of three is target 2, not 0)
-                k = len(self.plan.targets) - len(remaining) + exc.target_index
-                self.events.append((m.time, "target", f"target {k} {exc.detail}"))
+                missed = remaining[exc.target_index]
+                if exc.closest_approach <= missed.radius:
+                    # the centre is out of reach within the DLS limit, the target is not: a
+                    # path within the limit passes inside its radius (a bit a few metres
+                    # short of a target it is drilling into, the usual case). The plan to it
+                    # is kept and said in the survey's entry, not raised as a missed target
+                    entry["within_target_radius"] = True
+                else:
+                    # the planner numbers the targets it was given, the ones still ahead;
+                    # the event numbers them as the well does (T3 of three is target 2)
+                    k = len(self.plan.targets) - len(remaining) + exc.target_index
+                    self.events.append((m.time, "target", f"target {k} {exc.detail}"))
         self.events.append(
             (
                 m.time,

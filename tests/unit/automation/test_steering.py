@@ -1,4 +1,5 @@
 import dataclasses
+import json
 import math
 
 import pytest
@@ -67,3 +68,49 @@ def test_an_unreachable_target_is_named_by_its_number_in_the_well():
     said = [e[2] for e in dd.events if e[1] == "target"]
     assert len(said) == 1
     assert said[0].startswith("target 1 (T2: ") and "cannot be reached" in said[0]
+
+
+@pytest.mark.parametrize("radius", ["10 m", "0.3 m"])
+def test_a_target_hit_inside_its_radius_is_not_reported_missed(radius):
+    # 15 m short of T1 of the short well (radius 10 m), a survey 20 deg right of the plan's
+    # azimuth: its centre needs 13 deg/30 m, over the well's limit of 2, yet the tightest
+    # turn within the limit passes 0.57 m from it. That is a hit, and the driller keeps its
+    # plan and says so in the survey's entry; with a 0.3 m radius it is a miss, an alarm
+    import yaml
+
+    from drillsim.automation.steering import DirectionalDriller
+    from drillsim.interface import Measurements, RigState
+    from drillsim.scenario import assemble, load_scenario, scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["well"]["targets"][0]["radius"] = radius
+    sc = load_scenario(data)
+    well = assemble(sc)
+    dd = DirectionalDriller(sc, well)
+    sv = well.plan.survey.resample(1.0)
+    until = well.plan.target_md[0] - 15.0
+    stations = [
+        (float(md), float(i), float(a), True)
+        for md, i, a in zip(sv.md, sv.inc, sv.azi, strict=True)
+        if md <= until
+    ][::30]
+    md, inc, azi, _ = stations[-1]
+    off = (azi + 20.0) % 360.0
+    stations[-1] = (md, inc, off, True)
+    m = Measurements(
+        time=1000.0, rig_state=RigState.ROTATING, hookload=1e6, surface_torque=1e4,
+        surface_rpm=120.0, spp=2e7, flow_in=0.035, flow_out=0.035, block_position=10.0,
+        bit_depth=md + 2.0, hole_depth=md + 2.0, rop=0.01, wob=1e5, mwd_depth=md,
+        mwd_inc=inc, mwd_azi=off, mwd_toolface=0.0, mwd_bit_rpm=120.0, surveys=stations,
+    )  # fmt: skip
+    dd.command(m)
+    entry = json.loads([e[2] for e in dd.events if e[1] == "survey"][-1])
+    assert entry["replanned"] is False
+    assert 0.3 < entry["closest_approach_m"] < 10.0  # between the two radii, so both cases test
+    said = [e[2] for e in dd.events if e[1] == "target"]
+    if radius == "10 m":
+        assert said == []
+        assert entry["within_target_radius"] is True
+    else:
+        assert len(said) == 1 and said[0].startswith("target 0 (T1: ")
+        assert "within_target_radius" not in entry
