@@ -92,3 +92,25 @@ def test_steering_areas_hit_the_targets(drilled, name):
     s = drilled(name, "auto", "areas")
     assert_on_target(s)
     assert s["limit_violations"] == 0
+
+
+def test_a_vertical_hole_is_held_vertical_to_a_target_straight_below(tmp_path):
+    # 300 m of vertical 8 1/2 in hole from the shoe to a 10 m target straight below, PI
+    # steering on the MWD's noisy readings. Below 5 deg the tool's toolface is magnetic: the
+    # controller's drop (toolface 180 from the high side), sent unconverted, pushed the bit
+    # towards the opposite azimuth and built the hole, which drifted to 5 deg and missed the
+    # target by 11.5 m (tortuosity 0.64 deg/30 m)
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "vertical"
+    data["well"]["targets"] = [
+        {"name": "T1", "tvd": "1500 m", "north": "0 m", "east": "0 m", "radius": "10 m"}
+    ]
+    data["hole"][-1]["bottom"] = "1600 m"
+    data["drill_string"]["components"][-1]["length"] = "1500 m"
+    s = run_scenario(load_scenario(data), tmp_path, driller="roadmap", steering="pi").summary
+    assert s["td_reached"]
+    # a tenth of the target's radius: drilled at 0.07 m. The MWD's 0.1 deg of inclination
+    # noise, followed by the PI loop, is the hole's only disturbance at vertical
+    assert s["targets"][0]["miss_distance_m"] < 1.0, s["targets"]
+    # the hole's extra curvature: 0.06 deg/30 m drilled, against 0.64 before
+    assert s["tortuosity_deg_per_30m"] < 0.2

@@ -21,7 +21,7 @@ import numpy as np
 from drillsim.bit.steerability import torsional_windup
 from drillsim.directional.control import PIAttitudeController, SteeringAreas
 from drillsim.directional.response import advance_direction, turn_kernel
-from drillsim.directional.toolface import toolface_frame
+from drillsim.directional.toolface import high_side_to_tool, toolface_frame
 from drillsim.interface import Measurements, RigState
 from drillsim.scenario import Scenario, Well, assemble
 from drillsim.trajectory import (
@@ -315,10 +315,13 @@ class DirectionalDriller:
         azi = m.mwd_azi if math.isfinite(m.mwd_azi) else sv.azi[-1]
         inc_t, azi_t = self._attitude_target(m, ATTITUDE_LOOKAHEAD)
         if self.steering == "areas":
-            return self._areas.command(inc, azi, inc_t, azi_t)
-        ds = 0.0 if self._last_md is None else max(m.hole_depth - self._last_md, 0.0)
-        self._last_md = m.hole_depth
-        return self._pi.command(inc, azi, inc_t, azi_t, ds)
+            tf, sr = self._areas.command(inc, azi, inc_t, azi_t)
+        else:
+            ds = 0.0 if self._last_md is None else max(m.hole_depth - self._last_md, 0.0)
+            self._last_md = m.hole_depth
+            tf, sr = self._pi.command(inc, azi, inc_t, azi_t, ds)
+        # the controllers' toolface is from the high side; the tool's is magnetic near vertical
+        return high_side_to_tool(tf, inc, azi), sr
 
     def _steer(self, m: Measurements):
         if self.steering != "pursuit":

@@ -9,11 +9,16 @@ The PI controller works on the virtual controls of the seed's transformation::
 
 which turns the tool kinematics into two decoupled integrators,
 ``dInc/ds = K_DLS U_inc`` and ``sin(Inc) dAz/ds = K_DLS U_azi`` (per drilled length). Each axis
-is a PI loop on the attitude error -- the azimuth error taken as ``sin(Inc) dAz``, the angle the
-hole must actually turn, which stays finite near vertical. :func:`loop_margins` gives the gain
-and phase margins of one axis with the toolface lag, the actuation delay (half a drilling
-cycle, first-order Pade) and the measurement delay ``D / ROP`` (the sensor behind the bit,
-first-order Pade) -- the unmodelled dynamics the seed asks the design to include.
+is a PI loop on the attitude error -- the angle from the hole's direction to the wanted one,
+split along the high side and to its right (``dInc`` and ``sin(Inc) dAz`` for small errors away
+from vertical, and the turn the hole needs at any inclination). Their toolface is measured from
+the high side of the measured ``(inc, azi)``; the tool's own frame is magnetic near vertical
+(:func:`drillsim.directional.toolface.high_side_to_tool` converts).
+
+:func:`loop_margins` gives the gain and phase margins of one axis with the toolface lag, the
+actuation delay (half a drilling cycle, first-order Pade) and the measurement delay
+``D / ROP`` (the sensor behind the bit, first-order Pade) -- the unmodelled dynamics the seed
+asks the design to include.
 """
 
 from __future__ import annotations
@@ -25,11 +30,29 @@ __all__ = ["PIAttitudeController", "SteeringAreas", "loop_margins"]
 
 
 def _errors(inc, azi, inc_target, azi_target):
-    d_inc = inc_target - inc
-    d_azi = (azi_target - azi + 180.0) % 360.0 - 180.0
-    # the azimuth error as the angle the hole must turn (it vanishes at vertical)
-    s = math.sin(math.radians(0.5 * (inc + inc_target)))
-    return d_inc, d_azi * s
+    """The attitude error in the hole's high-side frame: (along the high side, to the right)
+    [deg], the angle between the two directions split along the great circle that joins them.
+
+    For small errors away from vertical it is ``(dInc, sin(Inc) dAz)``, the seed's
+    linearisation. Near vertical it stays the turn the hole needs, where ``sin(Inc) dAz`` does
+    not: to a vertical target (whose azimuth means nothing) from 0.7 deg at azimuth 167 that
+    form asked for a turn of up to 1.2 deg beside the 0.7 deg drop, and steered the hole away
+    from vertical. The high side ``(cos I cos A, cos I sin A, -sin I)`` and the right
+    ``(-sin A, cos A, 0)`` are taken from the angles, defined at any inclination.
+    """
+    i, a = math.radians(inc), math.radians(azi)
+    it, at = math.radians(inc_target), math.radians(azi_target)
+    si, ci, sa, ca = math.sin(i), math.cos(i), math.sin(a), math.cos(a)
+    sit, cit = math.sin(it), math.cos(it)
+    tx, ty = sit * math.cos(at), sit * math.sin(at)
+    along_t = si * (ca * tx + sa * ty) + ci * cit  # cos of the angle between them
+    high = ci * (ca * tx + sa * ty) - si * cit
+    right = ca * ty - sa * tx
+    s = math.hypot(high, right)  # sin of the angle between them
+    if s == 0.0:
+        return (0.0, 0.0) if along_t > 0.0 else (180.0, 0.0)
+    angle = math.degrees(math.atan2(s, along_t))
+    return angle * high / s, angle * right / s
 
 
 @dataclass(frozen=True)
@@ -58,7 +81,7 @@ class SteeringAreas:
             raise ValueError("steering areas need 0 < inner < outer semi-axes [deg]")
 
     def command(self, inc, azi, inc_target, azi_target) -> tuple[float, float]:
-        """(toolface [deg], steering ratio [-]) for the attitude error."""
+        """(toolface from the high side [deg], steering ratio [-]) for the attitude error."""
         d_inc, d_turn = _errors(inc, azi, inc_target, azi_target)
         rho_in = math.hypot(d_inc / self.inner_inc, d_turn / self.inner_azi)
         if rho_in <= 1.0:
@@ -97,7 +120,8 @@ class PIAttitudeController:
         self.i_azi = 0.0
 
     def command(self, inc, azi, inc_target, azi_target, ds) -> tuple[float, float]:
-        """(toolface [deg], steering ratio [-]) after drilling ``ds`` [m] since the last call."""
+        """(toolface from the high side [deg], steering ratio [-]) after drilling ``ds`` [m]
+        since the last call."""
         e_inc, e_azi = _errors(inc, azi, inc_target, azi_target)
         u_inc = self.kp * e_inc + self.ki * self.i_inc
         u_azi = self.kp * e_azi + self.ki * self.i_azi

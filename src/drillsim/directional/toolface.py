@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-__all__ = ["MAGNETIC_TOOLFACE_BELOW", "toolface_frame"]
+__all__ = ["MAGNETIC_TOOLFACE_BELOW", "high_side_to_tool", "toolface_frame"]
 
 #: Below this inclination [deg] toolface is referenced to north (magnetic toolface), as MWD
 #: tools do: the high side is ill-defined near vertical and swings with the smallest tilt.
@@ -35,3 +35,46 @@ def toolface_frame(t) -> tuple[np.ndarray, np.ndarray]:
         ]
     )
     return ref, right
+
+
+def high_side_to_tool(toolface: float, inc: float, azi: float) -> float:
+    """A toolface from the high side (gravity toolface) as the tool's toolface [deg].
+
+    An attitude controller works in the hole's high-side frame of ``(inc, azi)``: 0 builds,
+    90 turns right -- the frame of its inclination and azimuth errors, defined from the angles
+    at any inclination (at vertical the high side points along ``azi``). The tool steers in
+    :func:`toolface_frame`, which is that high side above :data:`MAGNETIC_TOOLFACE_BELOW` and
+    north (magnetic toolface) below it; there the same direction has another toolface, about
+    the gravity toolface plus the azimuth. Sent unconverted, a controller's "drop" (180) at
+    2 deg of inclination and azimuth 160 would push the bit towards south, building the hole
+    it meant to drop.
+
+    Parameters
+    ----------
+    toolface : float
+        Toolface from the high side of ``(inc, azi)`` [deg].
+    inc, azi : float
+        The hole's direction [deg].
+
+    Returns
+    -------
+    float
+        The toolface of the same steering direction in :func:`toolface_frame` [deg], in
+        [0, 360); the same number at and above :data:`MAGNETIC_TOOLFACE_BELOW`.
+
+    Examples
+    --------
+    Near vertical, heading east, the high side is east: a build is a magnetic toolface of 90.
+
+    >>> round(high_side_to_tool(0.0, 1.0, 90.0), 1)
+    90.0
+    """
+    if inc >= MAGNETIC_TOOLFACE_BELOW:
+        return toolface % 360.0
+    i, a, f = math.radians(inc), math.radians(azi), math.radians(toolface)
+    si, ci, sa, ca = math.sin(i), math.cos(i), math.sin(a), math.cos(a)
+    # the steering direction: cos(tf) high side + sin(tf) right, both from the angles
+    cf, sf = math.cos(f), math.sin(f)
+    v = np.array([cf * ci * ca - sf * sa, cf * ci * sa + sf * ca, -cf * si])
+    ref, right = toolface_frame(np.array([si * ca, si * sa, ci]))
+    return math.degrees(math.atan2(float(v @ right), float(v @ ref))) % 360.0

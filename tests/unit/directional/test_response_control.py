@@ -5,6 +5,7 @@ import pytest
 
 from drillsim.directional.control import PIAttitudeController, SteeringAreas, loop_margins
 from drillsim.directional.response import advance_direction, tool_response_rates
+from drillsim.directional.toolface import high_side_to_tool
 from drillsim.trajectory import tangent
 
 
@@ -54,13 +55,85 @@ def test_walk_and_drop_act_per_length():
     assert inc_azi(t2)[0] == pytest.approx(60.0 - math.sin(math.radians(60.0)), rel=1e-3)
 
 
+def _course(inc, azi, inc_t, azi_t):
+    """The toolface [deg] of the great circle from (inc, azi) to (inc_t, azi_t), by the
+    spherical trigonometry of an initial course: the directions as points of a sphere whose
+    pole is vertical (latitude 90 - inc, longitude azi); its bearing from the pole is the
+    toolface 180 (drop), towards a larger azimuth the toolface 90 (right)."""
+    p1, p2 = math.radians(90.0 - inc), math.radians(90.0 - inc_t)
+    dl = math.radians(azi_t - azi)
+    bearing = math.atan2(
+        math.sin(dl) * math.cos(p2),
+        math.cos(p1) * math.sin(p2) - math.sin(p1) * math.cos(p2) * math.cos(dl),
+    )
+    return (180.0 - math.degrees(bearing)) % 360.0
+
+
+@pytest.mark.parametrize("kind", ["pi", "areas"])
+def test_near_vertical_the_error_is_the_turn_the_hole_needs(kind):
+    # 0.7 deg of inclination at azimuth 167 and a vertical target, whose azimuth means
+    # nothing (0 or 200 alike): the one way back is to drop, toolface 180 from the high side,
+    # by 0.7 deg. An error taken as (dInc, sin(Inc) dAz) asked for a turn beside the drop
+    # (toolface 235 for a target azimuth of 0) and steered the hole away from vertical
+    for azi_t in (0.0, 200.0):
+        if kind == "pi":
+            ctl = PIAttitudeController(1.0, 0.0, 4.0)
+            tf, sr = ctl.command(0.7, 167.0, 0.0, azi_t, 0.0)
+            assert sr == pytest.approx(0.7 / 4.0, abs=1e-12)  # kp x 0.7 deg; round-off
+        else:
+            tf, sr = SteeringAreas(0.2, 0.2, 2.0, 2.0).command(0.7, 167.0, 0.0, azi_t)
+            assert sr == pytest.approx((0.7 - 0.2) / 1.8, abs=1e-12)  # round-off
+        assert tf == pytest.approx(180.0, abs=1e-9)  # round-off
+    # and from vertical exactly, to 3 deg at azimuth 40: build along that azimuth, whatever
+    # azimuth the vertical hole is given (its high side is taken along it)
+    ctl = PIAttitudeController(1.0, 0.0, 4.0)
+    for azi in (0.0, 40.0, 300.0):
+        tf, _ = ctl.command(0.0, azi, 3.0, 40.0, 0.0)
+        assert high_side_to_tool(tf, 0.0, azi) == pytest.approx(40.0, abs=1e-9)  # round-off
+
+
+@pytest.mark.parametrize("inc", [0.0, 0.5, 2.0, 4.9])
+@pytest.mark.parametrize("azi", [0.0, 160.0, 271.0])
+def test_a_high_side_toolface_steers_the_tool_that_way_near_vertical(inc, azi):
+    # below 5 deg the tool's toolface is magnetic: the converted toolface, given to the tool
+    # response the plant drills with, drops the hole for 180 and turns it right for 90
+    from drillsim.trajectory import direction_angles, unit_tangent
+
+    t = unit_tangent(inc, azi)
+    if inc > 0.0:
+        dropped = advance_direction(t, 1.0, 1.0, 3.0, high_side_to_tool(180.0, inc, azi))
+        inc_d, azi_d = direction_angles(dropped)
+        assert inc_d == pytest.approx(inc - 0.1, abs=1e-4)  # 3 deg/30 m over 1 m; 2nd order
+        assert (azi_d - azi + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-6)
+        # to the right: the change of direction along the hole's right, none along its high
+        # side (both from the angles)
+        i, a = math.radians(inc), math.radians(azi)
+        high = np.array([math.cos(i) * math.cos(a), math.cos(i) * math.sin(a), -math.sin(i)])
+        rightward = np.array([-math.sin(a), math.cos(a), 0.0])
+        moved = advance_direction(t, 1.0, 1.0, 3.0, high_side_to_tool(90.0, inc, azi)) - t
+        # 0.1 deg over the metre; the step's normalisation is second order (1e-6 relative)
+        assert math.degrees(moved @ rightward) == pytest.approx(0.1, rel=1e-5)
+        assert moved @ high == pytest.approx(0.0, abs=1e-12)  # round-off
+    built = advance_direction(t, 1.0, 1.0, 3.0, high_side_to_tool(0.0, inc, azi))
+    inc_b, azi_b = direction_angles(built)
+    assert inc_b == pytest.approx(inc + 0.1, abs=1e-4)  # 3 deg/30 m over 1 m; 2nd order
+    assert (azi_b - azi + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-6)
+    # at and above the threshold, the frames are one
+    assert high_side_to_tool(123.0, 5.0, azi) == 123.0
+
+
 def test_steering_areas():
     areas = SteeringAreas(0.2, 0.2, 2.0, 2.0)
     assert areas.command(30.0, 50.0, 30.1, 50.0) == (0.0, 0.0)  # inside: hold
     tf, sr = areas.command(30.0, 50.0, 35.0, 50.0)  # well outside: full, towards the high side
     assert tf == pytest.approx(0.0) and sr == 1.0
-    tf, sr = areas.command(30.0, 50.0, 30.0, 50.0 + 1.1 / math.sin(math.radians(30.0)))
-    assert tf == pytest.approx(90.0) and sr == pytest.approx(0.5, abs=0.01)
+    azi_t = 50.0 + 1.1 / math.sin(math.radians(30.0))
+    tf, sr = areas.command(30.0, 50.0, 30.0, azi_t)
+    # a turn at the same inclination: the great circle to it leaves a little below the
+    # horizontal (0.95 deg towards the low side), as a fixed toolface would drill it
+    assert tf == pytest.approx(_course(30.0, 50.0, 30.0, azi_t), abs=1e-9)  # round-off
+    assert 90.5 < tf < 91.5
+    assert sr == pytest.approx(0.5, abs=0.01)  # a 1.1 deg turn between the ellipses
     with pytest.raises(ValueError, match="inner < outer"):
         SteeringAreas(2.0, 2.0, 1.0, 1.0)
 
@@ -70,7 +143,8 @@ def test_pi_linearisation_and_anti_windup():
     tf, sr = pi.command(30.0, 0.0, 31.0, 0.0, 0.0)
     assert tf == pytest.approx(0.0) and sr == pytest.approx(0.25)  # U_DLS = kp * 1 deg
     tf, _ = pi.command(30.0, 0.0, 30.0, -2.0, 0.0)
-    assert tf == pytest.approx(270.0)  # turn left
+    assert tf == pytest.approx(_course(30.0, 0.0, 30.0, -2.0), abs=1e-9)  # round-off
+    assert 269.0 < tf < 270.0  # turn left, along the great circle
     pi.reset()
     for _ in range(1000):  # a huge error saturates the tool: the integral must not wind up
         pi.command(30.0, 0.0, 60.0, 0.0, 1.0)
