@@ -77,7 +77,10 @@ class _References:
 class _Limits:
     """What the driller has learned not to exceed (until the next formation)."""
 
-    max_wob: float = math.inf  # helical-buckling WOB of the surveyed hole [N]
+    max_wob: float = math.inf  # helical-buckling WOB of the surveyed hole, this step's mode [N]
+    # the same for a motor's slide, and rotating (an RSS: the two alike) [N]
+    max_wob_sliding: float = math.inf
+    max_wob_drilling: float = math.inf
     rpm_cap: float = math.inf  # the top drive's torque envelope [rev/min]
     starve_cap: float = math.inf  # RPM where the torque limiter starved the WOB [rev/min]
     wob_ceiling: float = math.inf  # left by a buckling or stall protocol [N]
@@ -356,8 +359,17 @@ class AutoDriller:
             self.scenario.mud.density,
             max_course=30.0,
         )
-        mode = "sliding" if self._motor else "drilling"
-        self._limits.max_wob = model.max_wob(m.hole_depth, mode, wob_cap=1.0e6)
+        # a motor slides and rotates: without rotation the string's friction acts along it
+        # and it buckles under less WOB. Each mode has its own limit; it was once the slide's
+        # for both, and a lateral whose slide buckled at no WOB was rotated at none either
+        lim = self._limits
+        lim.max_wob_drilling = model.max_wob(m.hole_depth, "drilling", wob_cap=1.0e6)
+        lim.max_wob_sliding = (
+            model.max_wob(m.hole_depth, "sliding", wob_cap=1.0e6)
+            if self._motor
+            else lim.max_wob_drilling
+        )
+        lim.max_wob = lim.max_wob_sliding if self._sliding else lim.max_wob_drilling
 
     def _box(self, road):
         c = self.config
@@ -467,6 +479,8 @@ class AutoDriller:
         road = self._road.at(m.hole_depth)
         if new_survey or self._started is None:
             self._update_buckling(m)
+        lim = self._limits  # the helical-buckling WOB of the mode steered: slide or rotate
+        lim.max_wob = lim.max_wob_sliding if self._motor and ratio >= 0.5 else lim.max_wob_drilling
         self._follow_formation(m, road)
         r = self._read(m)
         self.readings = r

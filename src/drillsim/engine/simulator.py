@@ -162,7 +162,8 @@ class HoleModels:
     td_geometry: tuple  # the soft-string kernel's geometry of the hole
     td_properties: tuple  # buoyed weight, friction and radius per course
     rotating_weight: float  # off-bottom rotating hookload, the rig's WOB reference [N]
-    max_wob: float  # helical-buckling WOB [N]
+    max_wob: float  # helical-buckling WOB, the string rotating [N]
+    max_wob_sliding: float  # the same not rotating, a motor's slide (an RSS: max_wob) [N]
     circulation: CirculatingSystem
     tvd_bit: float  # [m]
     formation: object  # the formation at the bit (FormationSpec)
@@ -317,6 +318,7 @@ class Simulator:
         self.motor_hours = 0.0
         self.wob = 0.0
         self.rpm = 0.0
+        self._slide_mode = False  # the last setpoints slide a motor (its buckling limit)
         self.flow = 0.0
         self.rop = 0.0
         self.tob = 0.0
@@ -389,7 +391,6 @@ class Simulator:
         # drillsim.mechanics.torque_drag; the per-step call skips the argument checks)
         td_geom = (g.md, *geometry_kernel(g.inc, g.azi))
         td_props = (g.buoyed_weight, g.friction, g.radius)
-        mode = "sliding" if self.is_motor else "drilling"
         drive = self.motor_dp_fn if self.is_motor else self.well.drive_pressure_drop
         circulation = CirculatingSystem(
             sv,
@@ -403,6 +404,15 @@ class Simulator:
         )
         tvd_bit = float(sv.tvd[-1])
         torsion = lumped_model(self.string, depth, _TORSION_ELEMENTS)
+        # a motor's string slides or rotates: without rotation the friction acts along the
+        # string and it buckles under less WOB. Each has its limit; the slide's was once the
+        # limit of both, and a rotating lateral "violated" it with every newton
+        rotating_limit = string_model.max_wob(depth, "drilling", wob_cap=_WOB_CAP, geometry=g)
+        sliding_limit = (
+            string_model.max_wob(depth, "sliding", wob_cap=_WOB_CAP, geometry=g)
+            if self.is_motor
+            else rotating_limit
+        )
         self.models = HoleModels(
             survey=sv,
             string_model=string_model,
@@ -410,7 +420,8 @@ class Simulator:
             td_properties=td_props,
             # off-bottom rotating weight: depends on the hole only, the WOB reference of the rig
             rotating_weight=_loads(td_geom, td_props, "rotating", 0.0, 0.0)[0],
-            max_wob=string_model.max_wob(depth, mode, wob_cap=_WOB_CAP, geometry=g),
+            max_wob=rotating_limit,
+            max_wob_sliding=sliding_limit,
             circulation=circulation,
             tvd_bit=tvd_bit,
             formation=formation_at(self.scenario.formations, tvd_bit),
@@ -422,7 +433,13 @@ class Simulator:
         )
 
     # the hole's models, by the names the plant and its users read
-    max_wob = property(lambda self: self.models.max_wob, doc="Helical-buckling WOB [N].")
+    @property
+    def max_wob(self) -> float:
+        """Helical-buckling WOB [N] of the string as it drills: sliding (a motor's slide, the
+        last setpoints') or rotating."""
+        m = self.models
+        return m.max_wob_sliding if self._slide_mode else m.max_wob
+
     axial_stiffness = property(
         lambda self: self.models.axial_stiffness, doc="Axial stiffness of the string [N/m]."
     )
@@ -567,6 +584,7 @@ class Simulator:
                 self._release_top_drive("rotary stopped")
         crew_free = not self.crew.busy
         st.block_mode = sp.block_speed is not None and crew_free and sp.on_bottom
+        st.sliding = self._slide_mode = self.is_motor and sp.steering_ratio >= 0.5
         wob_cap = self.max_wob if limits.wob_max is None else min(self.max_wob, limits.wob_max)
         wob_req = max(sp.wob, 0.0) if (sp.on_bottom and crew_free) else 0.0
         if wob_req > wob_cap and not st.block_mode:
@@ -574,7 +592,6 @@ class Simulator:
             st.clipped.append("wob")
         st.rpm = rpm
         st.wob_request = wob_req
-        st.sliding = self.is_motor and sp.steering_ratio >= 0.5
         self.rpm = rpm
 
     def _hydraulics(self, st: StepState) -> None:

@@ -659,3 +659,28 @@ def test_the_mwd_pulses_from_the_scenarios_minimum_flow():
             last[name] = sim.step(Setpoints(flow_rate=0.005, on_bottom=False))
     assert math.isfinite(last["slim"].mwd_inc) and math.isfinite(last["slim"].mwd_toolface)
     assert math.isnan(last["default"].mwd_inc)
+
+
+def test_a_motor_strings_buckling_limit_is_the_slides_or_the_rotations():
+    # a motor's string slides (the friction along it, no rotation) or rotates: the first
+    # buckles under less WOB. The plant's limit -- its hard limit and the run's violation
+    # count -- was once the slide's for both, and a lateral drilled rotating "violated" it at
+    # every step (91,906 steps of one run) where the string, rotating, was far from buckling
+    from drillsim.mechanics import StringModel
+    from drillsim.scenario import load_scenario
+
+    sim = Simulator(load_scenario("bent-motor"))
+    for _ in range(5):
+        sim.step(Setpoints(wob=5e4, rpm=0.0, flow_rate=0.035, steering_ratio=1.0))
+    models = sim.models
+    model = StringModel(models.survey, sim.string, sim.wellbore, sim.scenario.mud.density)
+    depth = sim.hole_depth
+    sliding = model.max_wob(depth, "sliding", wob_cap=2.0e6)
+    rotating = model.max_wob(depth, "drilling", wob_cap=2.0e6)
+    assert sliding < 0.9 * rotating  # the two differ at the shoe of this well already
+    # the bisection's 1 N, and the plant's own courses of at most 30 m
+    assert sim.max_wob == pytest.approx(sliding, rel=0.02, abs=1.0)
+    assert sim.truth["max_wob"] == sim.max_wob
+    sim.step(Setpoints(wob=5e4, rpm=120.0, flow_rate=0.035, steering_ratio=0.0))
+    assert sim.max_wob == pytest.approx(rotating, rel=0.02, abs=1.0)
+    assert sim.truth["max_wob"] == sim.max_wob
