@@ -114,3 +114,40 @@ def test_a_vertical_hole_is_held_vertical_to_a_target_straight_below(tmp_path):
     assert s["targets"][0]["miss_distance_m"] < 1.0, s["targets"]
     # the hole's extra curvature: 0.06 deg/30 m drilled, against 0.64 before
     assert s["tortuosity_deg_per_30m"] < 0.2
+
+
+def test_a_bent_motor_lateral_it_cannot_slide_is_drilled_rotating_to_td(tmp_path):
+    # a 1,000 m lateral at 1,500 m TVD with a bent motor on 5 in drill pipe alone: sliding,
+    # the string's friction holds the weight off the bit, and the string above the curve
+    # buckles under any slide. It once slid at 0.07 m/h for 83 simulated hours and stood 24 h
+    # at the bottom until declared stalled, its rotating stands held to the slide's buckling
+    # limit (1.6 kN, 1 m/h) and 91,906 of its steps counted over it
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "motor-lateral"
+    data["well"]["dls_max"] = "6 deg/30m"
+    data["well"]["targets"] = [
+        {"name": "heel", "tvd": "1500 m", "north": "420 m", "east": "0 m", "radius": "10 m"},
+        {"name": "toe", "tvd": "1510 m", "north": "1400 m", "east": "0 m", "radius": "10 m"},
+    ]
+    data["hole"][-1]["bottom"] = "3000 m"
+    bent = yaml.safe_load(scenario_yaml("bent-motor"))
+    data["drill_string"]["bha"] = bent["drill_string"]["bha"]
+    comps = data["drill_string"]["components"]
+    comps[1] = next(c for c in bent["drill_string"]["components"] if c["kind"] == "motor")
+    comps[-1]["length"] = "2800 m"
+    res = run_scenario(load_scenario(data), tmp_path)
+    s = res.summary
+    assert s["td_reached"]
+    # 24.3 m/h drilled; the stalled run made 5 m/h to 1,835 m
+    assert s["average_rop_m_per_h"] > 10.0
+    # the steps over a hard limit: 47 of 270,413 (the moments a slide starts or ends), under
+    # 0.1 % of the run
+    assert s["limit_violations"] < 1e-3 * s["simulated_time_s"]
+    from drillsim.store import RunStore
+
+    store = RunStore(tmp_path)
+    try:
+        said = [e for e in store.events(res.run_id) if e[1] == "slide"]
+    finally:
+        store.close()
+    assert said and all("hung up" in e[2] for e in said)  # each stand it could not slide

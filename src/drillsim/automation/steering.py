@@ -53,6 +53,16 @@ TOOLFACE_TRIM_GAIN = 0.01
 #: The RSS's hold zone in the steering areas, in standard deviations of the MWD's inclination
 #: and azimuth noise (DirectionalDriller._steering_areas)
 AREAS_NOISE_SIGMAS = 5.0
+#: A slide hangs up (the string's friction holds the weight off the bit) when it makes less
+#: than SLIDE_MIN_PROGRESS [m] of hole in SLIDE_PATIENCE [s] with at least HANG_UP_SLACK [N]
+#: slacked off at surface and the motor's differential pressure under HANG_UP_DP_SHARE of
+#: its rating: 1.2 m/h, where a slide with its weight on the bit builds dP with the bit's
+#: torque however hard the rock; 1 t slacked off, where a bit held off bottom on purpose
+#: hangs free (DirectionalDriller._hung_up)
+SLIDE_MIN_PROGRESS, SLIDE_PATIENCE, HANG_UP_DP_SHARE, HANG_UP_SLACK = 0.3, 900.0, 0.1, 9.8e3
+#: The rig states in which a slide that is wanted can hang up: sliding on bottom, and going to
+#: bottom to slide with the string lying on the low side
+_SLIDE_STATES = (RigState.SLIDING, RigState.OFF_BOTTOM, RigState.CONNECTION_TO_BOTTOM)
 
 
 class DirectionalDriller:
@@ -117,6 +127,7 @@ class DirectionalDriller:
         self._prev_state = RigState.OFF_BOTTOM
         self._stand_start = None
         self._slide_len = 0.0
+        self._slide_ref: tuple[float, float] | None = None  # (time [s], hole depth [m])
         self.active_plan = self.plan
         # the active path's depths as floats, for bisect (the index numpy's searchsorted gave)
         self._active_md = self._plan_md.tolist()
@@ -360,6 +371,8 @@ class DirectionalDriller:
         stand is slid first, at the toolface of that moment, and rotated for the rest.
         """
         stand = self.scenario.rig.drawworks.stand_length
+        if m.rig_state in (RigState.OFF_BOTTOM, RigState.CONNECTION_TO_BOTTOM) and m.spp > 0:
+            self._spp_off = m.spp  # the motor's dP is the standpipe pressure on bottom less it
         on_bottom = m.rig_state in (RigState.ROTATING, RigState.SLIDING)
         new_stand = on_bottom and (
             self._stand_start is None
@@ -373,6 +386,24 @@ class DirectionalDriller:
         if self._stand_start is None:
             return tf, 0.0
         sliding = m.hole_depth - self._stand_start < self._slide_len
+        if sliding and m.rig_state in _SLIDE_STATES and self._hung_up(m):
+            # what a directional driller does when the weight stays in the string: the stand
+            # is rotated (the next one slides again), and the rig's crew is told why
+            self._slide_len = m.hole_depth - self._stand_start
+            sliding = False
+            dp = m.spp - self._spp_off
+            self.events.append(
+                (
+                    m.time,
+                    "slide",
+                    f"slide hung up at {m.hole_depth:.1f} m MD: under {SLIDE_MIN_PROGRESS:g} m "
+                    f"of hole in {SLIDE_PATIENCE / 60:g} min with {m.wob / 1e3:.0f} kN slacked "
+                    f"off and {dp / 1e5:.1f} bar of motor dP -- the string's friction holds "
+                    f"the weight off the bit; the rest of the stand is rotated",
+                )
+            )
+        elif not (sliding and m.rig_state in _SLIDE_STATES):
+            self._slide_ref = None
         if sliding and m.rig_state == RigState.SLIDING and math.isfinite(m.mwd_toolface):
             # trim the estimate by the MWD toolface (delayed 20 s, the tool lags 30 s more):
             # an integral with a 100 s time constant, slower than both
@@ -380,6 +411,23 @@ class DirectionalDriller:
             self._tf_trim += TOOLFACE_TRIM_GAIN * err
         self._tf_set = (self.toolface + self._windup_estimate(m, sliding) - self._tf_trim) % 360.0
         return self._tf_set, 1.0 if sliding else 0.0
+
+    def _hung_up(self, m: Measurements) -> bool:
+        """A slide wanted, has it hung up? Under ``SLIDE_MIN_PROGRESS`` m of hole in
+        ``SLIDE_PATIENCE`` s with ``HANG_UP_SLACK`` N or more slacked off, and the motor's
+        differential pressure (the standpipe pressure on bottom less the last one off bottom)
+        under ``HANG_UP_DP_SHARE`` of its rating: the block slacks off and the friction of a
+        string lying in the hole takes the weight, so the bit neither drills nor loads the
+        motor (a lock-up, or a string buckled in the hole above), on bottom or short of it. A
+        slow slide in hard rock still has its weight on the bit, and its dP."""
+        ref = self._slide_ref
+        if ref is None or m.hole_depth - ref[1] >= SLIDE_MIN_PROGRESS or m.wob < HANG_UP_SLACK:
+            self._slide_ref = (m.time, m.hole_depth)
+            return False
+        if m.time - ref[0] < SLIDE_PATIENCE or self._spp_off is None or not m.spp > 0.0:
+            return False
+        dp = m.spp - self._spp_off
+        return dp < HANG_UP_DP_SHARE * self.scenario.drill_string.bha.max_dp
 
     def _windup_estimate(self, m: Measurements, sliding: bool) -> float:
         """The string's twist under the motor's reactive torque, from what the rig reads [deg].
@@ -389,8 +437,6 @@ class DirectionalDriller:
         proportional to it (seed 7.6, ``TOB = T_max / dP_max dP``); the twist is
         ``T L / (G J)`` of the drill pipe. The surface toolface is set that much to the right.
         """
-        if m.rig_state in (RigState.OFF_BOTTOM, RigState.CONNECTION_TO_BOTTOM) and m.spp > 0:
-            self._spp_off = m.spp
         if not sliding or m.rig_state != RigState.SLIDING or self._spp_off is None:
             return 0.0
         bha = self.scenario.drill_string.bha

@@ -123,7 +123,8 @@ def alarm_severity(kind: str, message: str) -> int:
     """An event's severity on the display: 0 information, 1 notice, 2 warning, 3 alarm.
 
     An ``alarm`` event carries its own (``"severity 2: ..."``); a protocol acting is a notice;
-    well control, a target missed, a time-out or a stalled run is an alarm.
+    a slide given up (the weight held off the bit) is a warning; well control, a target
+    missed, a time-out or a stalled run is an alarm.
     """
     if kind == "alarm":
         head = message.split(":", 1)[0]
@@ -135,6 +136,8 @@ def alarm_severity(kind: str, message: str) -> int:
         return 2
     if kind in ("well_control", "target", "timeout", "stalled"):
         return 3
+    if kind == "slide":
+        return 2
     if kind.startswith("mitigation") or kind in ("replan", "survey_rejected"):
         return 1
     return 0

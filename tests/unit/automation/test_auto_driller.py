@@ -71,3 +71,59 @@ def test_the_rop_mse_objective_does_not_jump_when_the_torque_on_bit_is_not_known
     # steady drilling, steady value; 1e-12: the smoothing's float rounding, not a change
     assert known[-1] == pytest.approx(known[-2], rel=1e-12)
     assert unknown == pytest.approx([known[-1]] * len(unknown), rel=1e-12)
+
+
+def test_a_motors_wob_limit_is_the_buckling_limit_of_the_mode_it_drills_in():
+    # the bent-motor well at 2,000 m, the hole 3 deg under the plan: the driller slides, and
+    # its helical-buckling WOB is the slide's; the slide hangs up (no hole, no motor dP, 80 kN
+    # slacked off for 15 min) and the stand is rotated, under the rotating string's limit. It
+    # was once the slide's in both: a lateral whose slide buckled at no WOB was rotated at
+    # none either (1 m/h)
+    import numpy as np
+
+    from drillsim.mechanics import StringModel
+    from drillsim.scenario import assemble
+    from drillsim.trajectory import minimum_curvature
+
+    sc = load_scenario("bent-motor")
+    well = assemble(sc)
+    ctl = AutoDriller(sc)
+    sv = well.plan.survey.resample(30.0)
+    stations = [
+        (float(md), float(i), float(a), True)
+        for md, i, a in zip(sv.md, sv.inc, sv.azi, strict=True)
+        if md < 1990.0
+    ]
+    md, inc, azi, _ = stations[-1]
+    inc -= 3.0
+    stations[-1] = (md, inc, azi, True)
+    hole = md + 10.0
+
+    def reading(t, state, spp, surveys=()):
+        return Measurements(
+            time=t, rig_state=state, hookload=9e5, surface_torque=0.0, surface_rpm=0.0,
+            spp=spp, flow_in=0.035, flow_out=0.035, block_position=10.0, bit_depth=hole,
+            hole_depth=hole, rop=0.0, wob=8e4, mwd_depth=hole - 15.0, mwd_inc=inc,
+            mwd_azi=azi, mwd_toolface=0.0, mwd_bit_rpm=0.0, surveys=list(surveys),
+        )  # fmt: skip
+
+    ctl.step(reading(0.0, RigState.OFF_BOTTOM, 150e5, stations))
+    views = []
+    for k in range(1, 1001):
+        m = reading(float(k), RigState.SLIDING, 150e5 + 5e3)
+        sp = ctl.step(m)
+        views.append((sp.steering_ratio, ctl.operating_view(m)["buckling_wob"]))
+    # the limits of this string in the driller's surveyed hole, by mode (the survey taken as
+    # the driller holds it, with the MWD's reading at the bit)
+    s = ctl.directional.survey
+    survey = minimum_curvature(np.append(s.md, hole), np.append(s.inc, inc), np.append(s.azi, azi))
+    model = StringModel(survey, well.string, well.wellbore, sc.mud.density, max_course=30.0)
+    sliding = model.max_wob(hole, "sliding", wob_cap=1.0e6)
+    rotating = model.max_wob(hole, "drilling", wob_cap=1.0e6)
+    assert sliding < 0.9 * rotating
+    slid = [w for ratio, w in views if ratio == 1.0]
+    rotated = [w for ratio, w in views if ratio == 0.0]
+    assert slid and rotated  # it slid first, then gave the slide up (15 min) and rotated
+    assert [e for e in ctl.events if e[1] == "slide"]
+    assert all(w == pytest.approx(sliding, rel=1e-9) for w in slid)  # the same computation
+    assert all(w == pytest.approx(rotating, rel=1e-9) for w in rotated)

@@ -114,3 +114,68 @@ def test_a_target_hit_inside_its_radius_is_not_reported_missed(radius):
     else:
         assert len(said) == 1 and said[0].startswith("target 0 (T1: ")
         assert "within_target_radius" not in entry
+
+
+def _motor_readings(case):
+    """The bent-motor well's directional driller fed a slide of 1,000 s at 2,000 m MD, the
+    hole 3 deg under the plan's inclination: (the driller, its (time, ratio) commands)."""
+    from drillsim.automation.steering import DirectionalDriller
+    from drillsim.interface import Measurements, RigState
+    from drillsim.scenario import assemble, load_scenario
+
+    sc = load_scenario("bent-motor")
+    well = assemble(sc)
+    dd = DirectionalDriller(sc, well)
+    sv = well.plan.survey.resample(30.0)
+    stations = [
+        (float(md), float(i), float(a), True)
+        for md, i, a in zip(sv.md, sv.inc, sv.azi, strict=True)
+        if md < 1990.0
+    ]
+    md, inc, azi, _ = stations[-1]
+    inc -= 3.0  # under the plan: the pursuit slides to build
+    stations[-1] = (md, inc, azi, True)
+    spp_off = 150e5  # [Pa]
+    dp = {"hung": 0.05e5, "hard rock": 30e5, "slow": 0.05e5}[case]  # motor dP [Pa]
+    rop = 2.0 / 3600 if case == "slow" else 0.0  # [m/s]: 2 m/h makes 0.5 m in 15 min
+
+    def reading(t, state, depth, spp):
+        return Measurements(
+            time=t, rig_state=state, hookload=9e5, surface_torque=0.0, surface_rpm=0.0,
+            spp=spp, flow_in=0.035, flow_out=0.035, block_position=10.0, bit_depth=depth,
+            hole_depth=depth, rop=rop, wob=8e4, mwd_depth=depth - 15.0, mwd_inc=inc,
+            mwd_azi=azi, mwd_toolface=dd.toolface, mwd_bit_rpm=100.0, surveys=stations,
+        )  # fmt: skip
+
+    hole = md + 10.0
+    dd.command(reading(0.0, RigState.OFF_BOTTOM, hole, spp_off))
+    commands = []
+    for k in range(1, 1001):
+        depth = hole + rop * k
+        commands.append((k, dd.command(reading(float(k), RigState.SLIDING, depth, spp_off + dp))))
+    return dd, commands
+
+
+def test_a_slide_that_hangs_up_is_given_up_for_the_stand():
+    # sliding, the block slacks off and no hole is made, and the motor's dP does not rise: the
+    # friction of the string lying in the hole holds the weight off the bit (a horizontal
+    # well's lateral once slid like this for 83 simulated hours at 0.07 m/h until the run was
+    # declared stalled). After SLIDE_PATIENCE (15 min) the stand is rotated, and said
+    dd, commands = _motor_readings("hung")
+    assert commands[0][1][1] == 1.0  # the slide of the stand starts
+    said = [e for e in dd.events if e[1] == "slide"]
+    assert len(said) == 1, said
+    t_said, _, message = said[0]
+    assert 900.0 <= t_said <= 902.0  # the patience, 15 min, after the slide's first step
+    assert "hung up" in message and "80 kN slacked off" in message and "0.1 bar" in message
+    after = [ratio for t, (_, ratio) in commands if t > t_said]
+    assert after and all(ratio == 0.0 for ratio in after)  # the rest of the stand rotates
+
+
+@pytest.mark.parametrize("case", ["hard rock", "slow"])
+def test_a_slide_with_its_weight_on_the_bit_goes_on(case):
+    # a slide that loads the motor (30 bar of dP, the weight is on a bit in hard rock) or that
+    # makes hole at 2 m/h, over the 1.2 m/h of the rule, is not a hang-up
+    dd, commands = _motor_readings(case)
+    assert [e for e in dd.events if e[1] == "slide"] == []
+    assert all(ratio == 1.0 for _, (_, ratio) in commands)

@@ -65,6 +65,8 @@ def test_alarm_severity_reads_the_event():
     assert alarm_severity("well_control", "kick") == 3
     assert alarm_severity("stalled", "under 0.5 m of new hole in 24 h") == 3  # the run is over
     assert alarm_severity("connection", "connection at 1200 m") == 0
+    # the trajectory is at risk when a slide is given up: a warning
+    assert alarm_severity("slide", "slide hung up at 2000.8 m MD: ...") == 2
 
 
 def test_every_screen_has_its_data(live):
