@@ -73,7 +73,7 @@ def test_the_rop_mse_objective_does_not_jump_when_the_torque_on_bit_is_not_known
     assert unknown == pytest.approx([known[-1]] * len(unknown), rel=1e-12)
 
 
-def test_a_motors_wob_limit_is_the_buckling_limit_of_the_mode_it_drills_in():
+def test_a_motors_wob_limit_is_the_buckling_limit_of_the_mode_it_drills_in(motor_under_plan):
     # the bent-motor well at 2,000 m, the hole 3 deg under the plan: the driller slides, and
     # its helical-buckling WOB is the slide's; the slide hangs up (no hole, no motor dP, 80 kN
     # slacked off for 15 min) and the stand is rotated, under the rotating string's limit. It
@@ -82,22 +82,13 @@ def test_a_motors_wob_limit_is_the_buckling_limit_of_the_mode_it_drills_in():
     import numpy as np
 
     from drillsim.mechanics import StringModel
-    from drillsim.scenario import assemble
     from drillsim.trajectory import minimum_curvature
 
-    sc = load_scenario("bent-motor")
-    well = assemble(sc)
+    case = motor_under_plan
+    sc, well, stations = case.scenario, case.well, case.stations
+    inc, azi = case.inc, case.azi
     ctl = AutoDriller(sc)
-    sv = well.plan.survey.resample(30.0)
-    stations = [
-        (float(md), float(i), float(a), True)
-        for md, i, a in zip(sv.md, sv.inc, sv.azi, strict=True)
-        if md < 1990.0
-    ]
-    md, inc, azi, _ = stations[-1]
-    inc -= 3.0
-    stations[-1] = (md, inc, azi, True)
-    hole = md + 10.0
+    hole = case.md + 10.0
 
     def reading(t, state, spp, surveys=()):
         return Measurements(

@@ -116,25 +116,15 @@ def test_a_target_hit_inside_its_radius_is_not_reported_missed(radius):
         assert "within_target_radius" not in entry
 
 
-def _motor_readings(case):
+def _motor_readings(case, well):
     """The bent-motor well's directional driller fed a slide of 1,000 s at 2,000 m MD, the
-    hole 3 deg under the plan's inclination: (the driller, its (time, ratio) commands)."""
+    hole 3 deg under the plan's inclination (``well``, the ``motor_under_plan`` case): (the
+    driller, its (time, ratio) commands)."""
     from drillsim.automation.steering import DirectionalDriller
     from drillsim.interface import Measurements, RigState
-    from drillsim.scenario import assemble, load_scenario
 
-    sc = load_scenario("bent-motor")
-    well = assemble(sc)
-    dd = DirectionalDriller(sc, well)
-    sv = well.plan.survey.resample(30.0)
-    stations = [
-        (float(md), float(i), float(a), True)
-        for md, i, a in zip(sv.md, sv.inc, sv.azi, strict=True)
-        if md < 1990.0
-    ]
-    md, inc, azi, _ = stations[-1]
-    inc -= 3.0  # under the plan: the pursuit slides to build
-    stations[-1] = (md, inc, azi, True)
+    dd = DirectionalDriller(well.scenario, well.well)
+    stations, md, inc, azi = well.stations, well.md, well.inc, well.azi
     spp_off = 150e5  # [Pa]
     dp = {"hung": 0.05e5, "hard rock": 30e5, "slow": 0.05e5}[case]  # motor dP [Pa]
     rop = 2.0 / 3600 if case == "slow" else 0.0  # [m/s]: 2 m/h makes 0.5 m in 15 min
@@ -156,12 +146,12 @@ def _motor_readings(case):
     return dd, commands
 
 
-def test_a_slide_that_hangs_up_is_given_up_for_the_stand():
+def test_a_slide_that_hangs_up_is_given_up_for_the_stand(motor_under_plan):
     # sliding, the block slacks off and no hole is made, and the motor's dP does not rise: the
     # friction of the string lying in the hole holds the weight off the bit (a horizontal
     # well's lateral once slid like this for 83 simulated hours at 0.07 m/h until the run was
     # declared stalled). After SLIDE_PATIENCE (15 min) the stand is rotated, and said
-    dd, commands = _motor_readings("hung")
+    dd, commands = _motor_readings("hung", motor_under_plan)
     assert commands[0][1][1] == 1.0  # the slide of the stand starts
     said = [e for e in dd.events if e[1] == "slide"]
     assert len(said) == 1, said
@@ -173,9 +163,9 @@ def test_a_slide_that_hangs_up_is_given_up_for_the_stand():
 
 
 @pytest.mark.parametrize("case", ["hard rock", "slow"])
-def test_a_slide_with_its_weight_on_the_bit_goes_on(case):
+def test_a_slide_with_its_weight_on_the_bit_goes_on(case, motor_under_plan):
     # a slide that loads the motor (30 bar of dP, the weight is on a bit in hard rock) or that
     # makes hole at 2 m/h, over the 1.2 m/h of the rule, is not a hang-up
-    dd, commands = _motor_readings(case)
+    dd, commands = _motor_readings(case, motor_under_plan)
     assert [e for e in dd.events if e[1] == "slide"] == []
     assert all(ratio == 1.0 for _, (_, ratio) in commands)
