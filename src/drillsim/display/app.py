@@ -29,6 +29,7 @@ from fastapi.responses import FileResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
+from drillsim._text import DuplicateKeyError, load_json
 from drillsim.display.session import (
     SPEED_RANGE,
     LiveSession,
@@ -197,7 +198,9 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
         values: dict = {}
         if body.strip():
             try:
-                values = json.loads(body)
+                values = load_json(body)
+            except DuplicateKeyError as exc:  # which of the two? neither is taken
+                return _refuse(OperatorError(str(exc), 400))
             except (ValueError, UnicodeDecodeError) as exc:
                 return _refuse(OperatorError(f"the body is not JSON: {exc}", 400))
             if not isinstance(values, dict):
@@ -367,7 +370,9 @@ def create_app(session: LiveSession | ReplaySession, token: str | None):
         if len(text) > MAX_MESSAGE:
             return {"error": f"message over {MAX_MESSAGE} bytes, dropped"}
         try:
-            msg = json.loads(text)
+            msg = load_json(text)
+        except DuplicateKeyError as exc:
+            return {"error": f"{exc}; the message is dropped"}
         except ValueError:
             return {"error": "the message is not JSON, dropped"}
         if not isinstance(msg, dict):

@@ -135,6 +135,13 @@ def test_every_write_with_the_token(served, until):
         ("/api/limits", b'{"colour": "red"}', 422, "unknown limit"),
         ("/api/limits", b"{not json", 400, "not JSON"),
         ("/api/limits", b"[1, 2, 3]", 400, "JSON object"),
+        # an operator's limit written twice is ambiguous: refused, not the last one kept
+        (
+            "/api/limits",
+            b'{"wob_max": "50 kN", "wob_max": "500 kN"}',
+            400,
+            "'wob_max' is given twice",
+        ),
         ("/api/roadmap", b'{"rpm": 999}', 422, "roadmap.rpm"),
         ("/api/speed", b'{"speed": -3}', 422, "speed must be in"),
         ("/api/speed", b'{"speed": true}', 422, "speed must be a number"),
@@ -168,15 +175,17 @@ def test_websocket_history_then_frames_and_bad_messages_are_answered(served):
         ws.send_text(json.dumps({"type": "ping", "t": 1}))
         ws.send_text("x" * (MAX_MESSAGE + 1))
         ws.send_text(json.dumps({"type": "control", "wob_max": 1}))
+        ws.send_text('{"type": "ping", "type": "control"}')  # which one? neither
         got = []
         t0 = time.perf_counter()
-        while len([m for m in got if m["type"] in ("error", "pong")]) < 4:
+        while len([m for m in got if m["type"] in ("error", "pong")]) < 5:
             got.append(json.loads(ws.receive_text()))
             assert time.perf_counter() - t0 < 30
         kinds = [m["type"] for m in got if m["type"] != "frame"]
-        assert kinds == ["error", "pong", "error", "error"]
+        assert kinds == ["error", "pong", "error", "error", "error"]
         reasons = " ".join(m.get("reason", "") for m in got if m["type"] == "error")
         assert "not JSON" in reasons and "over" in reasons and "POST /api" in reasons
+        assert "'type' is given twice" in reasons
         # and the frames go on
         assert json.loads(ws.receive_text())["type"] == "frame"
     assert s.state in ("running", "paused", "finished")
