@@ -244,6 +244,10 @@ _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 # a comma between digits: a thousands separator or a decimal comma, which the number stops at
 _SEPARATOR = re.compile(r"^,\s*\d")
+# digits grouped by thousands with a space (ISO 80000's style: "1 000 m", a no-break or thin
+# space as word processors write it) or an apostrophe (Swiss, "1'000 m"): the unit read after
+# the number then starts with the group's three digits
+_GROUPED = re.compile(r"^(?:['\u2019]\d|\d{3}(?:\s|$|[.,]))")
 # "8 1/2 in", "8-1/2 in", "13/32 in" (and "8½ in", read by _fraction): the fractions of tubular
 # and nozzle sizes (the hyphen between the whole and the fraction is the usual US spelling:
 # "12-1/4 in hole")
@@ -548,7 +552,7 @@ def parse_quantity(text, kind: str, default_unit: str | None = None) -> float:
                 raise UnitError(f"{kind}: cannot read {text!r} as a number followed by a unit")
             value = float(match.group(1))
             unit = match.group(2) or (default_unit if default_unit is not None else target)
-            if _SEPARATOR.match(unit):
+            if _SEPARATOR.match(unit) or _GROUPED.match(unit):
                 # "1,200 m" is 1200 m in one country and 1.2 m in another: neither is guessed
                 raise UnitError(
                     f"{kind}: {text!r}: write the number with a decimal point and no thousands "

@@ -134,12 +134,24 @@ def test_temperature_offset():
         # neither is guessed (it had read as a unit with a "scaling factor")
         ("1,200 m", "length", "decimal point and no thousands separator"),
         ("1,5 m", "length", "decimal point and no thousands separator"),
+        # digits grouped by a space (ISO 80000's style, a no-break or thin space as word
+        # processors write it) or an apostrophe (Swiss): read as a unit "000 m" before
+        ("1 000 m", "length", "decimal point and no thousands separator"),
+        ("12\u202f500 ft", "length", "decimal point and no thousands separator"),
+        ("2\u00a0000.5 ft", "length", "decimal point and no thousands separator"),
+        ("1'000 m", "length", "decimal point and no thousands separator"),
         ("8 1/0 in", "diameter", "a fraction over zero"),
     ],
 )
 def test_bad_units_are_clear_errors(text, kind, message):
     with pytest.raises(units.UnitError, match=message):
         units.parse_quantity(text, kind)
+
+
+def test_a_unit_that_starts_with_a_digit_is_not_read_as_grouped_digits():
+    # "3000 1/min" is 3000 turns a minute, not 3,0001 of something: the grouping check above
+    # takes three digits after the space, and a unit may start with one
+    assert units.parse_quantity("3000 1/min", "rotary_speed") == pytest.approx(3000.0)
 
 
 def test_unknown_system():
