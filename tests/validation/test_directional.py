@@ -140,7 +140,7 @@ def test_a_bent_motor_lateral_it_cannot_slide_is_drilled_rotating_to_td(tmp_path
     assert s["td_reached"]
     # 24.3 m/h drilled; the stalled run made 5 m/h to 1,835 m
     assert s["average_rop_m_per_h"] > 10.0
-    # the steps over a hard limit: 47 of 270,413 (the moments a slide starts or ends), under
+    # the steps over a hard limit: 27 of 252,914 (the moments a slide starts or ends), under
     # 0.1 % of the run
     assert s["limit_violations"] < 1e-3 * s["simulated_time_s"]
     from drillsim.store import RunStore
@@ -151,3 +151,9 @@ def test_a_bent_motor_lateral_it_cannot_slide_is_drilled_rotating_to_td(tmp_path
     finally:
         store.close()
     assert said and all("hung up" in e[2] for e in said)  # each stand it could not slide
+    # after three in a row the driller stops trying for four stands: the next slide it tries
+    # is at least four stands of new hole on (it tried on every stand, 15 min each, before)
+    gave_up = next(k for k, e in enumerate(said) if "in a row" in e[2])
+    depths = [float(e[2].split(" at ")[1].split(" m MD")[0]) for e in said]
+    stand = load_scenario(data).rig.drawworks.stand_length
+    assert depths[gave_up + 1] - depths[gave_up] >= 4 * stand - 1.0  # 1 m: where it hangs up

@@ -60,6 +60,11 @@ AREAS_NOISE_SIGMAS = 5.0
 #: torque however hard the rock; 1 t slacked off, where a bit held off bottom on purpose
 #: hangs free (DirectionalDriller._hung_up)
 SLIDE_MIN_PROGRESS, SLIDE_PATIENCE, HANG_UP_DP_SHARE, HANG_UP_SLACK = 0.3, 900.0, 0.1, 9.8e3
+#: After the slides of HANG_UP_STANDS stands in a row have hung up, the next
+#: SLIDE_RETRY_STANDS - 1 stands are rotated without trying and the one after tries again:
+#: a string that cannot slide here spent SLIDE_PATIENCE of every stand finding it out again
+#: (DirectionalDriller._slide_plan)
+HANG_UP_STANDS, SLIDE_RETRY_STANDS = 3, 5
 #: The rig states in which a slide that is wanted can hang up: sliding on bottom, and going to
 #: bottom to slide with the string lying on the low side
 _SLIDE_STATES = (RigState.SLIDING, RigState.OFF_BOTTOM, RigState.CONNECTION_TO_BOTTOM)
@@ -128,6 +133,10 @@ class DirectionalDriller:
         self._stand_start = None
         self._slide_len = 0.0
         self._slide_ref: tuple[float, float] | None = None  # (time [s], hole depth [m])
+        self._hung_in_row = 0  # stands in a row whose slide hung up
+        self._stand_hung = False  # the slide of this stand hung up
+        self._rotate_stands = 0  # stands still to rotate without a slide after hang-ups
+        self._rotating_stand = False  # this stand is one of them
         self.active_plan = self.plan
         # the active path's depths as floats, for bisect (the index numpy's searchsorted gave)
         self._active_md = self._plan_md.tolist()
@@ -368,7 +377,10 @@ class DirectionalDriller:
 
         At the start of a stand (the first step on bottom after a connection) the needed DLS
         as a share of the motor's build rate sets the slide length, ``ratio x stand``; the
-        stand is slid first, at the toolface of that moment, and rotated for the rest.
+        stand is slid first, at the toolface of that moment, and rotated for the rest. A
+        slide that hangs up (:meth:`_hung_up`) is given up for the stand; after
+        ``HANG_UP_STANDS`` such stands in a row, ``SLIDE_RETRY_STANDS - 1`` stands are rotated
+        without a slide before the next one tries again.
         """
         stand = self.scenario.rig.drawworks.stand_length
         if m.rig_state in (RigState.OFF_BOTTOM, RigState.CONNECTION_TO_BOTTOM) and m.spp > 0:
@@ -380,8 +392,27 @@ class DirectionalDriller:
             or m.hole_depth - self._stand_start >= stand
         )
         if new_stand:
+            # a stand of new hole, or the same stand planned again at its depth (after the
+            # survey taken on the way to bottom, or a pick-up before any hole was made)
+            fresh = (
+                self._stand_start is None or m.hole_depth - self._stand_start > SLIDE_MIN_PROGRESS
+            )
+            if fresh:
+                slid = (
+                    self._stand_start is not None
+                    and self._slide_len > 0.0
+                    and not self._stand_hung
+                    and m.hole_depth - self._stand_start >= self._slide_len
+                )
+                if slid:
+                    self._hung_in_row = 0  # the last stand slid its length: the string can
+                self._stand_hung = False
+                # slides keep hanging up here: this stand rotates without trying
+                self._rotating_stand = self._rotate_stands > 0
+                if self._rotating_stand:
+                    self._rotate_stands -= 1
             self._stand_start = m.hole_depth
-            self._slide_len = ratio * stand
+            self._slide_len = 0.0 if self._rotating_stand else ratio * stand
             self.toolface = tf
         if self._stand_start is None:
             return tf, 0.0
@@ -402,6 +433,21 @@ class DirectionalDriller:
                     f"the weight off the bit; the rest of the stand is rotated",
                 )
             )
+            self._stand_hung = True
+            self._hung_in_row += 1
+            if self._hung_in_row >= HANG_UP_STANDS:
+                self._rotate_stands = SLIDE_RETRY_STANDS - 1
+                self.events.append(
+                    (
+                        m.time,
+                        "slide",
+                        f"{self._hung_in_row} slides in a row hung up, the last at "
+                        f"{m.hole_depth:.1f} m MD: the next {SLIDE_RETRY_STANDS - 1} stands are "
+                        f"rotated without a slide and the one after tries again -- the string "
+                        f"cannot carry its weight to the bit sliding here (less friction, a "
+                        f"lighter or stiffer string, an agitator, or a rotary steerable would)",
+                    )
+                )
         elif not (sliding and m.rig_state in _SLIDE_STATES):
             self._slide_ref = None
         if sliding and m.rig_state == RigState.SLIDING and math.isfinite(m.mwd_toolface):

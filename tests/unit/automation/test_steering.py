@@ -162,6 +162,80 @@ def test_a_slide_that_hangs_up_is_given_up_for_the_stand(motor_under_plan):
     assert after and all(ratio == 0.0 for ratio in after)  # the rest of the stand rotates
 
 
+def _stands(motor_under_plan, hung):
+    """The bent-motor well's directional driller through stands whose slide hangs up (True)
+    or slides (False), as ``hung`` lists them: each stand on bottom from a connection and a
+    survey, its slide held 901 s (over SLIDE_PATIENCE) without progress if it hangs up, then
+    the stand drilled rotating to its end. (the driller, per stand whether it tried to
+    slide)."""
+    from drillsim.automation.steering import DirectionalDriller
+    from drillsim.interface import Measurements, RigState
+
+    well = motor_under_plan
+    dd = DirectionalDriller(well.scenario, well.well)
+    stand = well.scenario.rig.drawworks.stand_length
+    spp_off = 150e5  # [Pa]
+    t, depth = 0.0, well.md + 10.0
+
+    def command(state, spp, dp_on=0.0):
+        nonlocal t
+        t += 1.0
+        m = Measurements(
+            time=t, rig_state=state, hookload=9e5, surface_torque=0.0, surface_rpm=0.0,
+            spp=spp + dp_on, flow_in=0.035, flow_out=0.035, block_position=10.0,
+            bit_depth=depth, hole_depth=depth, rop=0.0, wob=8e4, mwd_depth=depth - 15.0,
+            mwd_inc=well.inc, mwd_azi=well.azi, mwd_toolface=dd.toolface,
+            mwd_bit_rpm=100.0, surveys=well.stations,
+        )  # fmt: skip
+        return dd.command(m)[1]
+
+    tried = []
+    for hangs in hung:
+        command(RigState.CONNECTION_PICK_UP, 0.0)
+        command(RigState.OFF_BOTTOM, spp_off)
+        # the bit tags bottom, and the stand's survey is taken before it drills: the stand is
+        # planned at its first step on bottom and again after the survey, at the same depth
+        command(RigState.ROTATING, spp_off, 10e5)
+        command(RigState.SURVEY, spp_off)
+        top = depth
+        ratio = command(RigState.SLIDING, spp_off, 0.05e5)  # the stand's first step on bottom
+        tried.append(ratio == 1.0)
+        if ratio == 1.0 and hangs:
+            for _ in range(901):  # no hole, no motor dP: hung up
+                ratio = command(RigState.SLIDING, spp_off, 0.05e5)
+            assert ratio == 0.0, "the hung-up slide was not given up"
+        elif ratio == 1.0:
+            while ratio == 1.0:  # slides 0.5 m a step with 30 bar of dP to its length
+                depth += 0.5
+                ratio = command(RigState.SLIDING, spp_off, 30e5)
+        depth = top + stand - 0.5
+        command(RigState.ROTATING, spp_off, 10e5)  # rotated to the end of the stand
+        depth = top + stand
+    return dd, tried
+
+
+def test_after_three_hung_up_stands_in_a_row_four_are_rotated_without_trying(
+    motor_under_plan,
+):
+    # the horizontal bent-motor lateral hung up on every stand and spent 15 min of each
+    # finding it out again: after HANG_UP_STANDS (3) in a row, SLIDE_RETRY_STANDS - 1 (4)
+    # stands rotate, the fifth tries again, and hangs up again -- four more rotate
+    dd, tried = _stands(motor_under_plan, [True] * 10)
+    assert tried == [True, True, True, False, False, False, False, True, False, False]
+    said = [e[2] for e in dd.events if e[1] == "slide"]
+    assert len(said) == 4 + 2  # four hang-ups, two of them ending a run of three or more
+    assert sum("slides in a row hung up" in s for s in said) == 2
+    assert "3 slides in a row hung up" in said[3]
+    assert "the next 4 stands are rotated" in said[3]
+
+
+def test_a_slide_that_goes_between_hang_ups_starts_the_count_again(motor_under_plan):
+    # two hang-ups, a stand that slides, two more: never three in a row, every stand tries
+    dd, tried = _stands(motor_under_plan, [True, True, False, True, True, False])
+    assert all(tried)
+    assert not any("in a row" in e[2] for e in dd.events if e[1] == "slide")
+
+
 @pytest.mark.parametrize("case", ["hard rock", "slow"])
 def test_a_slide_with_its_weight_on_the_bit_goes_on(case, motor_under_plan):
     # a slide that loads the motor (30 bar of dP, the weight is on a bit in hard rock) or that
