@@ -569,6 +569,7 @@ def hydraulics(
         bit_hydraulic_power,
         hydraulic_power_per_area,
         jet_impact_force,
+        nozzle_sizes,
         optimum_nozzles,
     )
 
@@ -591,6 +592,7 @@ def hydraulics(
         f"bit drop ({_u('pressure', sysu)})",
         "TFA (in^2)",
         "nozzles (1/32 in)",
+        "their TFA (in^2)",
     ):
         opt.add_column(c, justify="right")
 
@@ -608,14 +610,21 @@ def hydraulics(
                 max_flow=min(pumps.max_flow, 0.2),
             )
         except ValueError as exc:
-            opt.add_row(criterion, "--", "--", "--", escape(str(exc)))
+            opt.add_row(criterion, "--", "--", "--", "--", escape(str(exc)))
             continue
+        try:  # the stocked sizes nearest the optimum's area, and the area they give
+            sizes = nozzle_sizes(n.total_flow_area, 3)
+            fit = "-".join(str(x) for x in sizes)
+            fit_tfa = f"{total_flow_area([x / 32 * 0.0254 for x in sizes]) / 0.0254**2:.3f}"
+        except ValueError as exc:
+            fit, fit_tfa = escape(str(exc)), "--"
         opt.add_row(
             f"hydraulic {criterion}" if criterion == "power" else "jet impact",
             _fmt(n.flow_rate, "flow_rate", sysu),
             _fmt(n.bit_pressure_drop, "pressure", sysu),
             f"{n.total_flow_area / 0.0254**2:.3f}",
-            f"3 x {n.nozzle_diameter / 0.0254 * 32:.1f}",
+            fit,
+            fit_tfa,
         )
     _show(opt)
     sec = Table(title="Annulus by section")

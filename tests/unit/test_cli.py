@@ -287,7 +287,15 @@ def test_hydraulics_takes_its_stated_maximum_flow_and_names_a_zero_speed():
 def test_hydraulics_gives_the_bits_power_impact_and_optimum_nozzles():
     res = runner.invoke(app, ["hydraulics", "short"])
     assert res.exit_code == 0, res.output
-    assert "HSI" in res.output and "jet impact" in res.output and "3 x" in res.output
+    assert "HSI" in res.output and "jet impact" in res.output
+    import re
+
+    # the optimum's flow area as nozzles a bit takes: whole 32nds, at most 1/32 in apart
+    sets = re.findall(r"\b(\d{1,2})-(\d{1,2})-(\d{1,2})\b", res.output)
+    assert len(sets) == 2, res.output  # hydraulic power and jet impact
+    for s in sets:
+        sizes = sorted(int(x) for x in s)
+        assert 7 <= sizes[0] and sizes[-1] <= 32 and sizes[-1] - sizes[0] <= 1
 
 
 def _words(output: str) -> str:

@@ -15,6 +15,7 @@ from drillsim.hydraulics.bit_hydraulics import (
     bit_hydraulic_power,
     hydraulic_power_per_area,
     jet_impact_force,
+    nozzle_sizes,
     optimum_nozzles,
 )
 from drillsim.hydraulics.circulation import (
@@ -75,6 +76,7 @@ __all__ = [
     "jet_impact_force",
     "minimum_flow_rate",
     "newtonian_annulus_surge_gradient",
+    "nozzle_sizes",
     "open_end_flow_split",
     "optimum_nozzles",
     "safe_tripping_speed",

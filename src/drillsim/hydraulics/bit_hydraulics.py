@@ -27,8 +27,13 @@ __all__ = [
     "bit_hydraulic_power",
     "hydraulic_power_per_area",
     "jet_impact_force",
+    "nozzle_sizes",
     "optimum_nozzles",
 ]
+
+#: Jet nozzles are sized in whole 32nds of an inch, from 7/32 to 32/32 in as bit makers stock
+#: them (IADC; Bourgoyne et al. 1986, 4.9)
+NOZZLE_SIZES_32NDS = range(7, 33)
 
 
 def bit_hydraulic_power(flow_rate: float, bit_pressure_drop: float) -> float:
@@ -149,3 +154,58 @@ def optimum_nozzles(
     tfa = math.sqrt(rho * q * q / (2.0 * cd * cd * dp_bit))
     d = math.sqrt(4.0 * tfa / (math.pi * n_nozzles))
     return NozzleChoice(criterion, q, dp_bit, tfa, d)
+
+
+def nozzle_sizes(total_flow_area: float, n_nozzles: int = 3) -> tuple[int, ...]:
+    """The nozzles to put in a bit for a total flow area: ``n_nozzles`` sizes in whole 32nds
+    of an inch, at most 1/32 in apart, whose flow area is the nearest to it.
+
+    An optimum (:func:`optimum_nozzles`) is a flow area; a bit takes nozzles of whole 32nds
+    (:data:`NOZZLE_SIZES_32NDS`), and a driller mixes two neighbouring sizes to come near the
+    area (``2 x 10 + 1 x 9``), as the nozzle tables of Bourgoyne et al. (1986, 4.9) do.
+
+    Parameters
+    ----------
+    total_flow_area : float
+        [m^2], > 0.
+    n_nozzles : int
+        Nozzles in the bit, 1 to 12.
+
+    Returns
+    -------
+    tuple of int
+        The sizes [1/32 in], smallest first.
+
+    Raises
+    ------
+    ValueError
+        The area is under that of ``n_nozzles`` 7/32 in nozzles or over that of 32/32 in
+        ones by more than half a size: no set of stocked nozzles gives it.
+
+    Examples
+    --------
+    Three 12/32 in nozzles have 0.3313 in^2; 0.218 in^2 is nearest 9-10-10 (0.2155 in^2)
+
+    >>> nozzle_sizes(0.3313 * 0.0254**2), nozzle_sizes(0.218 * 0.0254**2)
+    ((12, 12, 12), (9, 10, 10))
+    """
+    area = as_scalar("total_flow_area", total_flow_area, lo=0.0, lo_open=True, unit="m^2")
+    if isinstance(n_nozzles, bool) or not isinstance(n_nozzles, int) or not 1 <= n_nozzles <= 12:
+        raise ValueError(f"n_nozzles must be a whole number in [1, 12]; got {n_nozzles!r}")
+    unit = math.pi / 4.0 * (0.0254 / 32.0) ** 2  # the area of a 1/32 in circle [m^2]
+    smallest, largest = NOZZLE_SIZES_32NDS[0], NOZZLE_SIZES_32NDS[-1]
+    each = math.sqrt(area / unit / n_nozzles)  # one size for all [1/32 in]
+    if each < smallest - 0.5 or each > largest + 0.5:
+        raise ValueError(
+            f"total_flow_area {area / 0.0254**2:.4g} in^2 needs {n_nozzles} nozzles of "
+            f"{each:.1f}/32 in each, outside the {smallest}/32 to {largest}/32 in stocked: "
+            f"use {'fewer' if each < smallest else 'more'} nozzles"
+        )
+    best = None
+    for k in range(max(math.floor(each) - 1, smallest), min(math.floor(each) + 1, largest) + 1):
+        for j in range(n_nozzles + 1 if k < largest else 1):  # j of size k + 1, the rest k
+            sizes = (k,) * (n_nozzles - j) + (k + 1,) * j
+            miss = abs(sum(x * x for x in sizes) * unit - area)
+            if best is None or miss < best[0]:
+                best = (miss, sizes)
+    return best[1]

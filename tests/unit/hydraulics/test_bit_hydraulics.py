@@ -9,6 +9,7 @@ from drillsim.hydraulics import (
     bit_hydraulic_power,
     hydraulic_power_per_area,
     jet_impact_force,
+    nozzle_sizes,
     optimum_nozzles,
 )
 
@@ -61,3 +62,47 @@ def test_the_optimum_is_the_maximum_of_a_scan(criterion, m):
 def test_bad_criterion():
     with pytest.raises(ValueError, match="criterion"):
         optimum_nozzles(lambda q: q, 1e6, 1200.0, criterion="speed")
+
+
+IN2 = 0.0254**2  # [m^2]
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5])
+def test_nozzle_sizes_are_the_nearest_stocked_set(n):
+    # every set of n whole-32nd sizes from 7 to 32, at most 1/32 apart, searched through: the
+    # one chosen is as near the area as any of them (a search of its own, not the function's)
+    from itertools import combinations_with_replacement
+
+    sets = [c for c in combinations_with_replacement(range(7, 33), n) if c[-1] - c[0] <= 1]
+    area = {c: math.pi / 4 * sum((x / 32 * 0.0254) ** 2 for x in c) for c in sets}
+    rng = np.random.default_rng(n)
+    lo, hi = min(area.values()), max(area.values())
+    for target in rng.uniform(lo, hi, 60):
+        got = nozzle_sizes(float(target), n)
+        assert len(got) == n and list(got) == sorted(got) and got[-1] - got[0] <= 1
+        best = min(abs(a - target) for a in area.values())
+        # the same set or one as near: 1e-15 m^2 is rounding in the sum of squares
+        assert abs(area[got] - target) <= best + 1e-15
+
+
+def test_nozzle_sizes_of_the_textbooks_sets():
+    # three 12/32 in nozzles: 0.3313 in^2 (Bourgoyne et al. 1986, table of nozzle areas);
+    # 2 x 11 + 1 x 12: 0.2960 in^2; five 16/32 in of a PDC bit: 0.9817 in^2
+    assert nozzle_sizes(0.3313 * IN2) == (12, 12, 12)
+    assert nozzle_sizes(0.2960 * IN2) == (11, 11, 12)
+    assert nozzle_sizes(0.9817 * IN2, 5) == (16, 16, 16, 16, 16)
+
+
+@pytest.mark.parametrize(
+    ("area_in2", "n", "match"),
+    [
+        (0.05, 3, "outside the 7/32 to 32/32 in stocked: use fewer nozzles"),
+        (3.0, 3, "use more nozzles"),
+        (0.3, 0, "n_nozzles must be a whole number in"),
+        (0.3, 2.5, "n_nozzles must be a whole number in"),
+        (-0.3, 3, "total_flow_area"),
+    ],
+)
+def test_nozzle_sizes_refuses_what_no_stocked_set_gives(area_in2, n, match):
+    with pytest.raises(ValueError, match=match):
+        nozzle_sizes(area_in2 * IN2, n)
