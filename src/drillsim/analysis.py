@@ -19,7 +19,13 @@ import numpy as np
 import pandas as pd
 
 from drillsim._validate import as_scalar
-from drillsim.mechanics import GRADES, StringModel, tensile_yield, torsional_yield
+from drillsim.mechanics import (
+    FULL_GAUGE_CLEARANCE,
+    GRADES,
+    StringModel,
+    tensile_yield,
+    torsional_yield,
+)
 from drillsim.scenario import Scenario, Well, assemble, load_scenario
 
 __all__ = ["StringLoads", "hole_cleaning", "string_loads"]
@@ -36,7 +42,9 @@ class StringLoads:
         ``component``, ``tension [N]`` (effective, at the course's top; negative =
         compression), ``torque [N.m]``, ``side_force [N/m]``, ``tensile_limit [N]``,
         ``torque_limit [N.m]``, ``helical_limit [N]`` (compression the course takes before
-        helical buckling), ``tension_use [-]`` and ``torque_use [-]`` (load over limit).
+        helical buckling; inf for a full-gauge course, the bit or a stabiliser, which touches
+        the wall all round and cannot buckle), ``tension_use [-]`` and ``torque_use [-]``
+        (load over limit).
     mode : str
     bit_depth : float
         [m].
@@ -155,7 +163,10 @@ def string_loads(
             "side_force [N/m]": side,
             "tensile_limit [N]": t_lim,
             "torque_limit [N.m]": q_lim,
-            "helical_limit [N]": buck.helical_limit,
+            # the formula's limit for a course of no clearance is a number of no meaning
+            "helical_limit [N]": np.where(
+                g.radial_clearance <= FULL_GAUGE_CLEARANCE, np.inf, buck.helical_limit
+            ),
             "tension_use [-]": np.abs(tension) / t_lim,
             "torque_use [-]": np.abs(torque) / q_lim,
         }

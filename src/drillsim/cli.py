@@ -352,7 +352,7 @@ def loads(
             _fmt(r["torque [N.m]"], "torque", sysu, 2),
             limit(r["torque_limit [N.m]"], "torque", 2),
             per_length(r["side_force [N/m]"]),
-            _fmt(r["helical_limit [N]"], "force", sysu),
+            limit(r["helical_limit [N]"], "force"),
             " ".join(flags) or "ok",
         )
     _show(t)

@@ -49,3 +49,15 @@ def test_string_loads_names_a_bad_wob_or_tob():
     for kwargs, name in (({"wob": -1.0}, "wob"), ({"tob": 3e5}, "tob")):
         with pytest.raises(ValueError, match=rf"^{name} must be in"):
             string_loads("short", **kwargs)
+
+
+def test_a_full_gauge_course_has_no_helical_limit():
+    # the bit is the hole's size: no clearance to buckle into, and the formula's number for
+    # it (22,980 kN on the built-in well) is none; the pipe above keeps its finite limit
+    tab = string_loads("default", mode="drilling", wob=100e3).table
+    bit = tab.iloc[-1]  # the course at the bottom
+    assert "PDC bit" in bit["component"] and np.isinf(bit["helical_limit [N]"])
+    assert np.isfinite(tab.iloc[-2]["helical_limit [N]"])  # the RSS above it has clearance
+    pipe = tab[tab["component"].str.contains("S-135")]
+    assert np.isfinite(pipe["helical_limit [N]"]).all()
+    assert (pipe["helical_limit [N]"] > 1e4).all()  # over 10 kN: the 5 in pipe's order

@@ -15,6 +15,7 @@ from drillsim.mechanics.sheaves import (
 )
 from drillsim.mechanics.strength import GRADES, tensile_yield, torsional_yield
 from drillsim.mechanics.string_loads import (
+    FULL_GAUGE_CLEARANCE,
     BucklingResult,
     CalibrationResult,
     FrictionTrials,
@@ -30,6 +31,7 @@ from drillsim.mechanics.torque_drag import (
 )
 
 __all__ = [
+    "FULL_GAUGE_CLEARANCE",
     "GRADES",
     "HELICAL_COEFFICIENT",
     "MODES",

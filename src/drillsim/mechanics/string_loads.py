@@ -31,12 +31,18 @@ from drillsim.trajectory.survey import Survey, minimum_curvature
 from drillsim.wellbore import Wellbore
 
 __all__ = [
+    "FULL_GAUGE_CLEARANCE",
     "BucklingResult",
     "CalibrationResult",
     "FrictionTrials",
     "StringGeometry",
     "StringModel",
 ]
+
+
+#: The radial clearance [m] a full-gauge component (bit, stabiliser: the hole's size) is
+#: given in the buckling loads, whose formulas divide by it; such a course cannot buckle
+FULL_GAUGE_CLEARANCE = 1e-4
 
 
 @dataclass(frozen=True, eq=False)
@@ -305,7 +311,7 @@ class StringModel:
             )
         # Full-gauge components (bit, stabilisers) touch the wall all round and cannot buckle:
         # a clearance of 0.1 mm makes their critical loads effectively infinite.
-        clearance = np.maximum(clearance, 1e-4)
+        clearance = np.maximum(clearance, FULL_GAUGE_CLEARANCE)
         return StringGeometry(
             md=md,
             inc=inc,
