@@ -141,6 +141,20 @@ def _u(kind, system):
     return units.unit_label(units.unit_for(kind, system))
 
 
+def _summary_table(run_id: int, name: str, summ: dict, system: str) -> Table:
+    """A run's summary as the engineer reads it: each figure of the end-of-well report's
+    summary with its unit, in ``system`` (the summary's JSON keeps SI, the unit in each
+    key)."""
+    from drillsim.report import summary_rows
+
+    t = Table(title=escape(f"Run {run_id}: {name}"))
+    t.add_column("figure")
+    t.add_column("value", justify="right")
+    for label, value, unit in summary_rows(summ, system):  # the end-of-well report's
+        t.add_row(escape(f"{label} ({unit})" if unit else label), value)
+    return t
+
+
 _SURVEY_COLUMNS = (
     ("MD", "md", "length", 1),
     ("Inc", "inc", "angle", 2),
@@ -1288,6 +1302,11 @@ def run(
         help="Continue interrupted run RUN (killed, crashed, stopped) from its last "
         "checkpoint, with its own scenario and driller; it ends as the uninterrupted run would.",
     ),
+    unit_system: str = typer.Option(
+        "metric",
+        "--units",
+        help=_SYSTEM_HELP + " The printed summary's; --summary-json and the store keep SI.",
+    ),
 ) -> None:
     """Drill a scenario to TD in simulated time, recording everything in the run store."""
     import json
@@ -1301,6 +1320,8 @@ def run(
 
     if summary_json is not None:  # said before the run, not after hours of it
         _output_file(summary_json, "--summary-json")
+    if unit_system not in units.SYSTEMS:
+        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
     if resume is not None:
         try:
             rs = RunStore(store, create=False)
@@ -1354,7 +1375,8 @@ def run(
         TextColumn("[bold]{task.description}"),
         BarColumn(),
         TextColumn(
-            "{task.fields[depth]:>7.1f} m  ROP {task.fields[rop]:5.1f} m/h  t {task.fields[simt]}"
+            f"{{task.fields[depth]:>7.1f}} {_u('length', unit_system)}  ROP "
+            f"{{task.fields[rop]:5.1f}} {_u('rop', unit_system)}  t {{task.fields[simt]}}"
         ),
         TimeRemainingColumn(),
         console=console,
@@ -1377,8 +1399,8 @@ def run(
             bar.update(
                 task,
                 completed=m.hole_depth - sim.start_md,
-                depth=m.hole_depth,
-                rop=m.rop * 3600.0,
+                depth=_si_to(m.hole_depth, "length", unit_system),
+                rop=_si_to(m.rop, "rop", unit_system),
                 simt=f"{m.time / 3600:.1f} h",
             )
 
@@ -1443,27 +1465,7 @@ def run(
             _interrupted(store, f"the exports of run {result.run_id} (the run itself finished)")
         rs.close()
         summ["outputs"] = str(out)
-    t = Table(title=escape(f"Run {result.run_id}: {sc.name}"))
-    t.add_column("figure")
-    t.add_column("value", justify="right")
-    for k in (
-        "td_reached",
-        "final_md_m",
-        "simulated_time_s",
-        "wall_time_s",
-        "realtime_factor",
-        "average_rop_m_per_h",
-        "tortuosity_deg_per_30m",
-        "limit_violations",
-        "stick_slip_time_fraction",
-        "mitigation_events",
-        "bit_dull_grade",
-        "events",
-    ):
-        t.add_row(k, str(summ[k]))
-    for tg in summ["targets"]:
-        t.add_row(escape(f"miss distance {tg['name']} [m]"), f"{tg['miss_distance_m']:.2f}")
-    _show(t)
+    _show(_summary_table(result.run_id, sc.name, summ, unit_system))
     if not summ["td_reached"]:
         # why the run ended short of TD: the time limit, or a rig that drilled no more hole
         from drillsim.store import RunStore

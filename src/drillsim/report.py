@@ -11,7 +11,7 @@ import numpy as np
 
 from drillsim.interface import RigState
 
-__all__ = ["write_report"]
+__all__ = ["summary_rows", "write_report"]
 
 
 def _png(fig) -> str:
@@ -31,40 +31,76 @@ def _table(rows, header) -> str:
     return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
-#: Summary entries as people read them: (label, unit, format).
+#: Summary entries as people read them: (label, unit, format). A unit that is a kind of
+#: drillsim.units is shown in the unit system asked for, the value converted from SI; any other
+#: is a fixed label.
 _SUMMARY = {
     "scenario": ("scenario", "", "{}"),
     "driller": ("driller", "", "{}"),
     "td_reached": ("TD reached", "", "{}"),
-    "final_md_m": ("final hole depth", "m MD", "{:,.1f}"),
-    "planned_td_m": ("planned TD", "m MD", "{:,.1f}"),
-    "simulated_time_s": ("time to TD (simulated)", "h", "{:,.2f}"),
+    "final_md_m": ("final hole depth, MD", "length", "{:,.1f}"),
+    "planned_td_m": ("planned TD, MD", "length", "{:,.1f}"),
+    "simulated_time_s": ("simulated time to the end", "h", "{:,.2f}"),
     "wall_time_s": ("wall time", "s", "{:,.1f}"),
     "realtime_factor": ("speed", "x real time", "{:,.0f}"),
-    "average_rop_m_per_h": ("average on-bottom ROP", "m/h", "{:.2f}"),
-    "tortuosity_deg_per_30m": ("tortuosity over the plan", "deg/30 m", "{:.3f}"),
-    "limit_violations": ("hard-limit violations", "steps", "{}"),
-    "stick_slip_time_fraction": ("rotating time in stick-slip", "%", "{:.1f}"),
+    "average_rop_m_per_h": ("average on-bottom ROP", "rop", "{:.4g}"),
+    "tortuosity_deg_per_30m": ("tortuosity over the plan", "dls", "{:.3f}"),
+    "limit_violations": ("hard-limit violations", "steps", "{:,}"),
+    "stick_slip_time_fraction": ("rotating time in stick-slip", "%", "{:.2f}"),
     "mitigation_events": ("mitigation protocols run", "", "{}"),
-    "bit_dull_grade": ("bit dull grade at the end (IADC)", "0-8", "{:.2f}"),
-    "events": ("events recorded", "", "{}"),
+    "bit_dull_grade": ("bit dull grade at the end, IADC", "0-8", "{:.2f}"),
+    "events": ("events recorded", "", "{:,}"),
     "surveys": ("survey stations", "", "{}"),
 }
 
+#: The summary's keys in SI times these: the ROP's key is in m/h
+_TO_SI = {"average_rop_m_per_h": 1.0 / 3600.0, "simulated_time_s": 1.0 / 3600.0}
 
-def _summary_rows(summary: dict) -> list[tuple[str, str, str]]:
+
+def summary_rows(summary: dict, system: str = "metric", keys=None) -> list[tuple[str, str, str]]:
+    """A run's summary as people read it: ``(label, value, unit)`` rows, lengths, ROP and
+    tortuosity in the unit ``system`` (``"si"``, ``"metric"``, ``"field"``) gives them.
+
+    Parameters
+    ----------
+    summary : dict
+        :attr:`drillsim.runner.RunResult.summary` (SI, the unit in each key).
+    system : str
+        The unit system of the lengths, ROP and tortuosity shown.
+    keys : iterable of str, optional
+        The entries to show, in the table's order; all it has if None. The targets' miss
+        distances come last either way.
+    """
+    from drillsim import units
+
+    if system not in units.SYSTEMS:
+        raise ValueError(f"system must be one of {sorted(units.SYSTEMS)}; got {system!r}")
     rows = []
-    for key, (label, unit, fmt) in _SUMMARY.items():
+    for key in _SUMMARY if keys is None else keys:
+        label, unit, fmt = _SUMMARY[key]
         if key not in summary:
             continue
         v = summary[key]
-        if key == "simulated_time_s":
-            v = v / 3600.0
-        if key == "stick_slip_time_fraction":
+        if key == "td_reached":
+            v = "yes" if v else "no"
+        elif unit in units.KINDS:
+            target = units.unit_for(unit, system)
+            v = float(units.from_si(v * _TO_SI.get(key, 1.0), unit, target))
+            unit = units.unit_label(target)
+        elif key in _TO_SI:
+            v = v * _TO_SI[key]
+        elif key == "stick_slip_time_fraction":
             v = 100.0 * v
         rows.append((label, fmt.format(v), unit))
+    length = units.unit_for("length", system)
     for t in summary.get("targets", []):
-        rows.append((f"miss distance, target {t['name']}", f"{t['miss_distance_m']:.2f}", "m"))
+        miss = float(units.from_si(t["miss_distance_m"], "length", length))
+        rows.append((f"miss distance, target {t['name']}", f"{miss:.2f}", units.unit_label(length)))
+    return rows
+
+
+def _summary_rows(summary: dict) -> list[tuple[str, str, str]]:
+    rows = summary_rows(summary)
     for name, v in (summary.get("optimiser") or {}).items():
         rows.append(
             (f"optimiser's best in {name}", f"{v['wob_N'] / 1e3:.1f} kN, {v['rpm']:.0f} rpm", "")

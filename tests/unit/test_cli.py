@@ -429,6 +429,13 @@ def test_an_output_that_is_a_folder_or_cannot_be_made_is_a_usage_error(tmp_path)
         assert "Traceback" not in res.output
 
 
+def test_run_refuses_an_unknown_unit_system_before_drilling(tmp_path):
+    store = tmp_path / "runs"
+    res = runner.invoke(app, ["run", "short", "--store", str(store), "--units", "imperial"])
+    assert res.exit_code == 2 and "'imperial'; use si, field or metric" in _words(res.output)
+    assert not store.exists()  # nothing was written
+
+
 def test_run_refuses_a_summary_path_it_cannot_write_before_drilling(tmp_path):
     a_file = tmp_path / "a_file.txt"
     a_file.write_text("x")

@@ -53,11 +53,12 @@ def short_run(tmp_path_factory):
 
 def test_short_scenario_to_td_with_store_exports_and_report(short_run, tmp_path):
     store, s = short_run
-    # the printed summary gives each target's miss with its unit, as the JSON names it (the
-    # table once read "[m]" as a style tag and printed the row without it)
+    # the printed summary gives each target's miss with its unit (the table once read "[m]"
+    # as a style tag and printed the row without it)
     printed = (store.parent / "output.txt").read_text()
     for tg in s["targets"]:
-        assert f"miss distance {tg['name']} [m]" in printed
+        assert f"miss distance, target {tg['name']} (m)" in printed
+        assert f"{tg['miss_distance_m']:.2f}" in printed
     assert SUMMARY_KEYS <= set(s)
     assert s["td_reached"] and s["limit_violations"] == 0
     assert s["final_md_m"] == pytest.approx(s["planned_td_m"], abs=0.5)
