@@ -410,7 +410,9 @@ def loads(
         for ax in axes:
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8, loc="lower left")
-        fig.suptitle(f"{w.name}: string loads, bit at {res.bit_depth:,.0f} m, {mode}")
+        fig.suptitle(
+            f"{w.name}: string loads, bit at {_fmt(res.bit_depth, 'length', sysu, 0)} {ln}, {mode}"
+        )
         fig.tight_layout()
         with _writing(plot):
             fig.savefig(plot, dpi=110)
@@ -455,7 +457,8 @@ def bit(
     console.print(
         f"UCS {_fmt(rock.ucs, 'stress', sysu)} {_u('stress', sysu)}, friction angle "
         f"{rock.friction_angle:g} deg, differential pressure {_fmt(dp, 'pressure', sysu)} "
-        f"{_u('pressure', sysu)} at {tvd:,.0f} m TVD -> CCS {_fmt(ccs, 'stress', sysu)} "
+        f"{_u('pressure', sysu)} at {_fmt(tvd, 'length', sysu, 0)} {_u('length', sysu)} TVD -> "
+        f"CCS {_fmt(ccs, 'stress', sysu)} "
         f"{_u('stress', sysu)}; DSATS bit model with Teale's thrust term (as the simulator), "
         f"mu = {rock.aggressiveness:g} x "
         f"{w.bit_aggressiveness:g}, efficiency {w.bit_efficiency:g}"

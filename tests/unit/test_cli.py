@@ -128,6 +128,9 @@ def test_bit_table():
     res = runner.invoke(app, ["bit", "--units", "field"])
     assert res.exit_code == 0, res.output
     assert "ROP (ft/h)" in res.output and "MSE (psi)" in res.output
+    # the rock's depth in feet too (Balder tuff's top at 1,600 m TVD, shown 100 m below it:
+    # 1,700 m is 5,577 ft); it said "at 1,700 m TVD" whatever --units asked for
+    assert "at 5,577 ft TVD" in _words(res.output)
 
 
 def test_hydraulics_report():
