@@ -75,6 +75,16 @@ def high_side_to_tool(toolface: float, inc: float, azi: float) -> float:
     si, ci, sa, ca = math.sin(i), math.cos(i), math.sin(a), math.cos(a)
     # the steering direction: cos(tf) high side + sin(tf) right, both from the angles
     cf, sf = math.cos(f), math.sin(f)
-    v = np.array([cf * ci * ca - sf * sa, cf * ci * sa + sf * ca, -cf * si])
-    ref, right = toolface_frame(np.array([si * ca, si * sa, ci]))
-    return math.degrees(math.atan2(float(v @ right), float(v @ ref))) % 360.0
+    v0, v1, v2 = cf * ci * ca - sf * sa, cf * ci * sa + sf * ca, -cf * si
+    # toolface_frame of the direction t = (si ca, si sa, ci), its branch below
+    # MAGNETIC_TOOLFACE_BELOW (north projected), in floats: the same operations in the same
+    # order as the arrays' (the same bits, tested), at a tenth of the cost of numpy's calls
+    # on three numbers -- the steering calls it every step of a near-vertical hole
+    t0, t1, t2 = si * ca, si * sa, ci
+    r0, r1, r2 = 1.0 - t0 * t0, 0.0 - t0 * t1, 0.0 - t0 * t2
+    norm = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    r0, r1, r2 = r0 / norm, r1 / norm, r2 / norm
+    q0, q1, q2 = t1 * r2 - t2 * r1, t2 * r0 - t0 * r2, t0 * r1 - t1 * r0  # right = t x ref
+    return (
+        math.degrees(math.atan2(v0 * q0 + v1 * q1 + v2 * q2, v0 * r0 + v1 * r1 + v2 * r2)) % 360.0
+    )

@@ -180,3 +180,22 @@ def test_the_compiled_turn_is_the_vector_response(inc, tf, sr, walk, drop):
         got, rel=0.0, abs=1e-15
     )
     assert not np.allclose(got, t, atol=1e-4)  # 9.5 m of a 6 deg/30 m tool turns it
+
+
+def test_high_side_to_tool_is_toolface_frame_in_floats_bit_for_bit():
+    # the conversion near vertical is toolface_frame's arithmetic written out in floats (for
+    # speed); against the arrays' own computation, the same bits on every case drawn
+    from drillsim.directional.toolface import toolface_frame
+
+    rng = np.random.default_rng(7)
+    for tf, inc, azi in rng.uniform((0.0, 0.0, 0.0), (360.0, 5.0, 360.0), (5000, 3)).tolist():
+        # the angles' trigonometry by math, as the conversion takes it (numpy's own sin and
+        # cos may differ from the C library's in the last bit)
+        i, a, f = math.radians(inc), math.radians(azi), math.radians(tf)
+        si, ci, sa, ca = math.sin(i), math.cos(i), math.sin(a), math.cos(a)
+        cf, sf = math.cos(f), math.sin(f)
+        v = np.array([cf * ci * ca - sf * sa, cf * ci * sa + sf * ca, -cf * si])
+        t = np.array([si * ca, si * sa, ci])
+        ref, right = toolface_frame(t)
+        want = math.degrees(math.atan2(float(v @ right), float(v @ ref))) % 360.0
+        assert high_side_to_tool(tf, inc, azi) == want
