@@ -64,6 +64,10 @@ from drillsim import units
         ("12 lb/100 ft\u00b2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 lb/100 sq ft", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 t", "force", 12e3 * 9.80665),
+        # the unambiguous tons: the tonne-force, and the short and long tons by name
+        ("12 tf", "force", 12e3 * 9.80665),
+        ("12 short_ton", "force", 12 * 2000 * 0.45359237 * 9.80665),
+        ("12 long_ton", "force", 12 * 2240 * 0.45359237 * 9.80665),
         # the oilfield's shorthands: pipe weight (a pound-mass per foot, weighed under g),
         # ROP, density, and the inch mark
         ("19.5 ppf", "linear_weight", 19.5 * 0.45359237 * 9.80665 / 0.3048),
@@ -141,6 +145,14 @@ def test_temperature_offset():
         ("2\u00a0000.5 ft", "length", "decimal point and no thousands separator"),
         ("1'000 m", "length", "decimal point and no thousands separator"),
         ("8 1/0 in", "diameter", "a fraction over zero"),
+        # a "ton" is 2,000 lb, 2,240 lb or a tonne by who writes it (pint took the short ton:
+        # 10 % under the tonne a rig's "10 tons" of WOB most often means); "mt" was pint's
+        # millitonne (1 kg) where a metric ton is meant; "T" and "MT" the (mega)tesla
+        ("10 tons", "force", "a short ton .* a long ton .* a tonne elsewhere"),
+        ("10 TON", "force", "a short ton"),
+        ("10 mt", "mass", "a millitonne"),
+        ("10 MT", "force", "megatesla"),
+        ("10 T", "force", "the tesla .* write t \\(tonne\\)"),
     ],
 )
 def test_bad_units_are_clear_errors(text, kind, message):
