@@ -189,6 +189,11 @@ _ALIASES = {
     "kN-m": "kN*m",
     "daN-m": "daN*m",
     "lbm/gal": "ppg",
+    # the mud report's viscosity in centipoise as it is written there (pint's "cp" is a cup,
+    # its "cps" cycles a second) and its specific gravity with points
+    "cp": "cP",
+    "cps": "cP",
+    "s.g.": "sg",
     # WITSML "c/s" is cycles (revolutions) per second; pint's Hz would be rad/s here.
     "c/s": "revolution/second",
     "m3": "m**3",
@@ -241,6 +246,10 @@ _ALIASES = {
 
 # A dot between two letters (``kft.lbf``, ``N.m``) is multiplication in drilling notation.
 _DOT_PRODUCT = re.compile(r"(?<=[A-Za-z])\.(?=[A-Za-z])")
+# a power written after the unit's letters, as rig reports and LAS headers write areas and
+# volumes ("in2", "ft2", "mm2", "ft3/min"): the digit ends the unit or comes before "/", "*"
+# or ")" -- not a chemical formula's ("inH2O")
+_POWER_SUFFIX = re.compile(r"(?<=[A-Za-z])([23])(?=$|[/*) ])")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 # a comma between digits: a thousands separator or a decimal comma, which the number stops at
 _SEPARATOR = re.compile(r"^,\s*\d")
@@ -329,6 +338,7 @@ _CAPITALS = {
     "sg": "sg",
     "g/cc": "g/cm**3",
     "cp": "cP",
+    "cps": "cP",
     "mpa.s": "mPa*s",
     "kw": "kW",
     "hp": "hp",
@@ -374,6 +384,12 @@ def _unit(unit: str) -> pint.Unit:
     text = _normalise_unit(unit)
     if text == "":
         return registry.dimensionless
+    powered = _POWER_SUFFIX.sub(r"**\1", text)
+    if powered != text:  # "in2" is no unit of the registry's, and not a name it holds
+        try:
+            return registry.parse_units(text)
+        except pint.UndefinedUnitError:
+            text = powered
     try:
         return registry.parse_units(text)
     except (pint.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AttributeError) as exc:

@@ -64,6 +64,16 @@ from drillsim import units
         ("12 lb/100 ft\u00b2", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 lb/100 sq ft", "stress", 12 * 4.4482216152605 / (100 * 0.3048**2)),
         ("12 t", "force", 12e3 * 9.80665),
+        # as mud reports and LAS headers write them: areas with a digit for the power, the
+        # viscosity in "cp" (pint's cup) or "cps" (its cycles a second), "s.g."
+        ("0.3313 in2", "area", 0.3313 * 0.0254**2),
+        ("2 ft2", "area", 2 * 0.3048**2),
+        ("3 ft3/min", "flow_rate", 3 * 0.3048**3 / 60.0),
+        ("20 cp", "viscosity", 0.020),
+        ("20 cps", "viscosity", 0.020),
+        ("20 CPS", "viscosity", 0.020),
+        ("1.2 s.g.", "density", 1200.0),
+        ("5 inH2O", "pressure", 5 * 249.08891),  # inch of water at 4 degC (NIST SP 811)
         # the unambiguous tons: the tonne-force, and the short and long tons by name
         ("12 tf", "force", 12e3 * 9.80665),
         ("12 short_ton", "force", 12 * 2000 * 0.45359237 * 9.80665),
