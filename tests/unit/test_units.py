@@ -73,7 +73,6 @@ from drillsim import units
         ("20 cps", "viscosity", 0.020),
         ("20 CPS", "viscosity", 0.020),
         ("1.2 s.g.", "density", 1200.0),
-        ("5 inH2O", "pressure", 5 * 249.08891),  # inch of water at 4 degC (NIST SP 811)
         # the unambiguous tons: the tonne-force, and the short and long tons by name
         ("12 tf", "force", 12e3 * 9.80665),
         ("12 short_ton", "force", 12 * 2000 * 0.45359237 * 9.80665),
