@@ -1899,7 +1899,7 @@ def runs(
             r["state"],
             r["started_utc"][:16].replace("T", " "),  # --json gives it whole
             f"{r['simulated_time_s'] / 3600:.2f}",
-            str(r["samples"]),
+            f"{r['samples']:,}",
             "--" if r["seed"] is None else str(r["seed"]),
         )
     _show(t)

@@ -122,6 +122,7 @@ def test_short_scenario_to_td_with_store_exports_and_report(short_run, tmp_path)
     assert "sim. (h)" in table and "\u2026" not in table
     assert listed[0]["started_utc"][:16].replace("T", " ") in table
     assert "finished" in table and "samples" in table
+    assert f"{listed[0]['samples']:,}" in table  # 21,111 samples, grouped as the other tables
     r = runner.invoke(app, ["report", "99", "--store", str(store)])
     assert r.exit_code == 2 and "no run 99" in r.output
     # by default the outputs go beside the run in the store, not into the working directory
