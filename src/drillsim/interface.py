@@ -24,6 +24,7 @@ __all__ = [
     "CHANNELS",
     "CONTROLLER_CHANNELS",
     "RIG_STATES",
+    "SLIDE_RATIO",
     "Channel",
     "Controller",
     "Measurements",
@@ -70,6 +71,10 @@ class SetpointError(ValueError):
     """A setpoint that no rig could take: the message names the field, value, unit and range."""
 
 
+#: A bent motor slides when its setpoints' steering ratio is at least this [-], and rotates
+#: below it (a motor's ratio is 1 or 0; one in between is taken as the nearer of the two)
+SLIDE_RATIO = 0.5
+
 #: Allowed range of each numeric setpoint: (low, high, unit). The
 #: ranges catch nonsense and slips of unit, not the rig's ratings: the equipment clips what
 #: it cannot deliver and says so in ``Measurements.clipped``.
@@ -108,7 +113,7 @@ class Setpoints:
         inclination (magnetic toolface; :func:`drillsim.directional.toolface.toolface_frame`).
     steering_ratio : float
         RSS: fraction of the time the pads push at the toolface [-], in [0, 1]; bent motor: 1
-        to slide at the toolface, 0 to rotate.
+        to slide at the toolface, 0 to rotate (:data:`SLIDE_RATIO` and over slides).
     on_bottom : bool
         Drill (True) or hold the bit off bottom (False).
     block_speed : float or None

@@ -34,7 +34,7 @@ from drillsim.drillstring import axial_stiffness
 from drillsim.equipment import TopDrive
 from drillsim.formation import formation_at
 from drillsim.indicators import mse_unchecked
-from drillsim.interface import Measurements, RigState, Setpoints
+from drillsim.interface import SLIDE_RATIO, Measurements, RigState, Setpoints
 from drillsim.mechanics.string_loads import StringModel
 from drillsim.scenario import Scenario, Well, assemble, load_scenario
 from drillsim.trajectory import minimum_curvature
@@ -359,17 +359,13 @@ class AutoDriller:
             self.scenario.mud.density,
             max_course=30.0,
         )
-        # a motor slides and rotates: without rotation the string's friction acts along it
-        # and it buckles under less WOB. Each mode has its own limit; it was once the slide's
-        # for both, and a lateral whose slide buckled at no WOB was rotated at none either
+        # a motor slides and rotates, each mode with its limit (step() takes the one steered);
+        # it was once the slide's for both, and a lateral whose slide buckled at no WOB was
+        # rotated at none either
         lim = self._limits
-        lim.max_wob_drilling = model.max_wob(m.hole_depth, "drilling", wob_cap=1.0e6)
-        lim.max_wob_sliding = (
-            model.max_wob(m.hole_depth, "sliding", wob_cap=1.0e6)
-            if self._motor
-            else lim.max_wob_drilling
+        lim.max_wob_drilling, lim.max_wob_sliding = model.max_wob_modes(
+            m.hole_depth, self._motor, wob_cap=1.0e6
         )
-        lim.max_wob = lim.max_wob_sliding if self._sliding else lim.max_wob_drilling
 
     def _box(self, road):
         c = self.config
@@ -480,7 +476,8 @@ class AutoDriller:
         if new_survey or self._started is None:
             self._update_buckling(m)
         lim = self._limits  # the helical-buckling WOB of the mode steered: slide or rotate
-        lim.max_wob = lim.max_wob_sliding if self._motor and ratio >= 0.5 else lim.max_wob_drilling
+        slide = self._motor and ratio >= SLIDE_RATIO
+        lim.max_wob = lim.max_wob_sliding if slide else lim.max_wob_drilling
         self._follow_formation(m, road)
         r = self._read(m)
         self.readings = r
@@ -680,7 +677,7 @@ class AutoDriller:
         if dp_sp is not None:
             dp_sp = min(dp_sp, self._limits.dp_ceiling)
         wob_reading, dp_per_wob = m.wob, None
-        slide = self._motor and ratio >= 0.5
+        slide = self._motor and ratio >= SLIDE_RATIO
         if slide != self._sliding:
             # rotate <-> slide: the bit's speed and so the ROP per WOB jump; the block
             # starts again from rest rather than at a speed the new mode cannot drill

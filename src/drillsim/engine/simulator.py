@@ -54,7 +54,14 @@ from drillsim.equipment import Drawworks, MudPumps, TopDrive
 from drillsim.formation import formation_at
 from drillsim.hydraulics import CirculatingSystem
 from drillsim.hydraulics.circulation import MAX_FLOW_RATE
-from drillsim.interface import RIG_STATES, Measurements, RigState, SetpointError, Setpoints
+from drillsim.interface import (
+    RIG_STATES,
+    SLIDE_RATIO,
+    Measurements,
+    RigState,
+    SetpointError,
+    Setpoints,
+)
 from drillsim.mechanics.sheaves import deadline_reading, line_sums
 from drillsim.mechanics.string_loads import StringModel
 from drillsim.mechanics.torque_drag import MODES, geometry_kernel, td_surface_kernel
@@ -404,14 +411,10 @@ class Simulator:
         )
         tvd_bit = float(sv.tvd[-1])
         torsion = lumped_model(self.string, depth, _TORSION_ELEMENTS)
-        # a motor's string slides or rotates: without rotation the friction acts along the
-        # string and it buckles under less WOB. Each has its limit; the slide's was once the
+        # a motor's string slides or rotates, each with its limit; the slide's was once the
         # limit of both, and a rotating lateral "violated" it with every newton
-        rotating_limit = string_model.max_wob(depth, "drilling", wob_cap=_WOB_CAP, geometry=g)
-        sliding_limit = (
-            string_model.max_wob(depth, "sliding", wob_cap=_WOB_CAP, geometry=g)
-            if self.is_motor
-            else rotating_limit
+        rotating_limit, sliding_limit = string_model.max_wob_modes(
+            depth, self.is_motor, wob_cap=_WOB_CAP, geometry=g
         )
         self.models = HoleModels(
             survey=sv,
@@ -566,9 +569,8 @@ class Simulator:
         """What the top drive delivers and the WOB the string may take.
         In: setpoints, limits. Out: ``rpm``, ``block_mode``, ``wob_request``, ``sliding``."""
         sp, limits = st.setpoints, st.limits
-        rpm, c = self.top_drive.limit_rpm(
-            sp.rpm if not (self.is_motor and sp.steering_ratio >= 0.5) else 0.0
-        )
+        sliding = self.is_motor and sp.steering_ratio >= SLIDE_RATIO
+        rpm, c = self.top_drive.limit_rpm(0.0 if sliding else sp.rpm)
         if limits.rpm_max is not None and rpm > limits.rpm_max:
             rpm, c = limits.rpm_max, True
         if c:
@@ -584,8 +586,10 @@ class Simulator:
                 self._release_top_drive("rotary stopped")
         crew_free = not self.crew.busy
         st.block_mode = sp.block_speed is not None and crew_free and sp.on_bottom
-        st.sliding = self._slide_mode = self.is_motor and sp.steering_ratio >= 0.5
-        wob_cap = self.max_wob if limits.wob_max is None else min(self.max_wob, limits.wob_max)
+        st.sliding = self._slide_mode = sliding
+        wob_cap = self.max_wob  # the buckling limit of the mode just set
+        if limits.wob_max is not None:
+            wob_cap = min(wob_cap, limits.wob_max)
         wob_req = max(sp.wob, 0.0) if (sp.on_bottom and crew_free) else 0.0
         if wob_req > wob_cap and not st.block_mode:
             wob_req = wob_cap

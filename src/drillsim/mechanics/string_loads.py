@@ -83,7 +83,7 @@ class BucklingResult:
     compression : numpy.ndarray
         Largest effective compression in the course [N] (0 where in tension).
     sinusoidal_limit, helical_limit : numpy.ndarray
-        Critical loads [N].
+        Critical loads [N]; the helical one inf for a full-gauge course (bit, stabiliser).
     """
 
     md_top: np.ndarray
@@ -421,6 +421,27 @@ class StringModel:
             return 0.0
         return float(optimize.brentq(margin, 0.0, wob_cap, xtol=1.0))
 
+    def max_wob_modes(
+        self,
+        bit_depth: float,
+        slides: bool,
+        *,
+        wob_cap: float = 2.0e6,
+        geometry: StringGeometry | None = None,
+    ) -> tuple[float, float]:
+        """The helical-buckling WOB [N] of the string rotating and sliding, ``(drilling,
+        sliding)`` (:meth:`max_wob` in each mode).
+
+        A bent motor's string slides or rotates, and without rotation the friction acts along
+        it, so it buckles under less WOB; a string that does not slide (``slides`` False, an
+        RSS) has the rotating limit for both.
+        """
+        g = geometry if geometry is not None else self.geometry(bit_depth)
+        drilling = self.max_wob(bit_depth, "drilling", wob_cap=wob_cap, geometry=g)
+        if not slides:
+            return drilling, drilling
+        return drilling, self.max_wob(bit_depth, "sliding", wob_cap=wob_cap, geometry=g)
+
     def broomstick(self, bit_depths, frictions, modes=("pickup", "slackoff", "rotating")):
         """Hookload against bit depth for a range of friction factors.
 
@@ -541,12 +562,13 @@ def _buckling(g: StringGeometry, res: TorqueDragResult) -> BucklingResult:
 
 
 def _helical_limit(g: StringGeometry) -> np.ndarray:
-    """Each course's helical-buckling load [N] (:func:`helical_buckling_load`)."""
-    return np.atleast_1d(
-        helical_buckling_load(
-            g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
-        )
+    """Each course's helical-buckling load [N] (:func:`helical_buckling_load`); inf for a
+    full-gauge course (the bit, a stabiliser), which touches the wall all round and cannot
+    buckle -- the formula's number for its floored clearance has no meaning."""
+    limit = helical_buckling_load(
+        g.youngs_modulus, g.moment_of_inertia, g.buoyed_weight, g.inc_mean, g.radial_clearance
     )
+    return np.where(g.radial_clearance <= FULL_GAUGE_CLEARANCE, np.inf, np.atleast_1d(limit))
 
 
 def vertical_survey(depth: float, step: float = 30.0) -> Survey:
