@@ -19,13 +19,7 @@ import numpy as np
 import pandas as pd
 
 from drillsim._validate import as_scalar
-from drillsim.mechanics import (
-    FULL_GAUGE_CLEARANCE,
-    GRADES,
-    StringModel,
-    tensile_yield,
-    torsional_yield,
-)
+from drillsim.mechanics import GRADES, StringModel, tensile_yield, torsional_yield
 from drillsim.scenario import Scenario, Well, assemble, load_scenario
 
 __all__ = ["StringLoads", "hole_cleaning", "string_loads"]
@@ -163,10 +157,7 @@ def string_loads(
             "side_force [N/m]": side,
             "tensile_limit [N]": t_lim,
             "torque_limit [N.m]": q_lim,
-            # the formula's limit for a course of no clearance is a number of no meaning
-            "helical_limit [N]": np.where(
-                g.radial_clearance <= FULL_GAUGE_CLEARANCE, np.inf, buck.helical_limit
-            ),
+            "helical_limit [N]": buck.helical_limit,
             "tension_use [-]": np.abs(tension) / t_lim,
             "torque_use [-]": np.abs(torque) / q_lim,
         }
