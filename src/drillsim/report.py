@@ -53,8 +53,10 @@ _SUMMARY = {
     "surveys": ("survey stations", "", "{}"),
 }
 
-#: The summary's keys in SI times these: the ROP's key is in m/h
-_TO_SI = {"average_rop_m_per_h": 1.0 / 3600.0, "simulated_time_s": 1.0 / 3600.0}
+#: A summary value times these is SI (the ROP's key is in m/h) ...
+_TO_SI = {"average_rop_m_per_h": 1.0 / 3600.0}
+#: ... or in the fixed unit it is shown in (hours, per cent)
+_SHOWN_AS = {"simulated_time_s": 1.0 / 3600.0, "stick_slip_time_fraction": 100.0}
 
 
 def summary_rows(summary: dict, system: str = "metric", keys=None) -> list[tuple[str, str, str]]:
@@ -87,10 +89,8 @@ def summary_rows(summary: dict, system: str = "metric", keys=None) -> list[tuple
             target = units.unit_for(unit, system)
             v = float(units.from_si(v * _TO_SI.get(key, 1.0), unit, target))
             unit = units.unit_label(target)
-        elif key in _TO_SI:
-            v = v * _TO_SI[key]
-        elif key == "stick_slip_time_fraction":
-            v = 100.0 * v
+        elif key in _SHOWN_AS:
+            v = v * _SHOWN_AS[key]
         rows.append((label, fmt.format(v), unit))
     length = units.unit_for("length", system)
     for t in summary.get("targets", []):

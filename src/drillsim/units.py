@@ -354,13 +354,12 @@ _CAPITALS = {
 #: metric ton, and "T" and "MT" the tesla and megatesla (WITSML's and ISO's unit symbols would
 #: read "t" for tonne)
 _AMBIGUOUS = {
-    "ton": "a short ton (2,000 lb) in the US, a long ton (2,240 lb) in the UK, a tonne elsewhere",
     "mt": "a millitonne (1 kg) by the symbols, a metric ton as people write it",
     "T": "the tesla by the symbols, a tonne as people write it",
     "MT": "the megatesla by the symbols, a metric ton as people write it",
 }
-_AMBIGUOUS_SPELLINGS = {"ton": "ton", "tons": "ton", "Ton": "ton", "Tons": "ton", "TON": "ton",
-                        "TONS": "ton", "mt": "mt", "T": "T", "MT": "MT"}  # fmt: skip
+#: "ton" and "tons" in any case
+_TON = "a short ton (2,000 lb) in the US, a long ton (2,240 lb) in the UK, a tonne elsewhere"
 
 
 def _normalise_unit(unit: str) -> str:
@@ -375,11 +374,12 @@ def _normalise_unit(unit: str) -> str:
 
 @lru_cache(maxsize=512)
 def _unit(unit: str) -> pint.Unit:
-    which = _AMBIGUOUS_SPELLINGS.get(unit.strip())
-    if which is not None:
+    name = unit.strip()
+    meaning = _TON if name.lower() in ("ton", "tons") else _AMBIGUOUS.get(name)
+    if meaning is not None:
         raise UnitError(
-            f"unit {unit!r} is {_AMBIGUOUS[which]}: write t (tonne), short_ton or long_ton for "
-            f"a mass, tf for a tonne-force, or klbf"
+            f"unit {unit!r} is {meaning}: write t (tonne), short_ton or long_ton for a mass, "
+            f"tf for a tonne-force, or klbf"
         )
     text = _normalise_unit(unit)
     if text == "":

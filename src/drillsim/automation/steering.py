@@ -417,7 +417,8 @@ class DirectionalDriller:
         if self._stand_start is None:
             return tf, 0.0
         sliding = m.hole_depth - self._stand_start < self._slide_len
-        if sliding and m.rig_state in _SLIDE_STATES and self._hung_up(m):
+        wanted = sliding and m.rig_state in _SLIDE_STATES  # a slide that can hang up
+        if wanted and self._hung_up(m):
             # what a directional driller does when the weight stays in the string: the stand
             # is rotated (the next one slides again), and the rig's crew is told why
             self._slide_len = m.hole_depth - self._stand_start
@@ -448,7 +449,7 @@ class DirectionalDriller:
                         f"lighter or stiffer string, an agitator, or a rotary steerable would)",
                     )
                 )
-        elif not (sliding and m.rig_state in _SLIDE_STATES):
+        elif not wanted:
             self._slide_ref = None
         if sliding and m.rig_state == RigState.SLIDING and math.isfinite(m.mwd_toolface):
             # trim the estimate by the MWD toolface (delayed 20 s, the tool lags 30 s more):

@@ -169,7 +169,7 @@ def nozzle_sizes(total_flow_area: float, n_nozzles: int = 3) -> tuple[int, ...]:
     total_flow_area : float
         [m^2], > 0.
     n_nozzles : int
-        Nozzles in the bit, 1 to 12.
+        Nozzles in the bit, 1 to 12 (a roller-cone bit has 3, a PDC bit up to about 9).
 
     Returns
     -------
