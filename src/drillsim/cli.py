@@ -1617,20 +1617,30 @@ def control(
         ..., "--password", envvar="DRILLSIM_OPCUA_PASSWORD", help="The server's write password."
     ),
     steering: str = typer.Option("auto", help="auto, pursuit, pi or areas."),
+    unit_system: str = typer.Option(
+        "metric",
+        "--units",
+        help=_SYSTEM_HELP + " The printed progress and summary's; the server's store keeps SI.",
+    ),
 ) -> None:
     """Drill a served well with a built-in driller as an outside OPC UA client (lock-step)."""
     import asyncio
 
     if driller not in ("auto", "roadmap"):
         raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
+    if unit_system not in units.SYSTEMS:
+        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
     from drillsim.control import drive
 
     last = {"md": 0.0}
+    length = _u("length", unit_system)
 
     def progress(m):
+        # a line every 50 m of new hole (about 164 ft), whatever the units shown
         if m.hole_depth >= last["md"] + 50.0:
             last["md"] = m.hole_depth
-            console.print(f"{m.hole_depth:8.1f} m  t {m.time / 3600:6.2f} h")
+            depth = _si_to(m.hole_depth, "length", unit_system)
+            console.print(f"{depth:8.1f} {length}  t {m.time / 3600:6.2f} h")
 
     try:
         summary = asyncio.run(
@@ -1639,10 +1649,12 @@ def control(
     except (OSError, LookupError, TimeoutError) as exc:
         console.print(f"[red]{escape(f'{url}: {exc}')}")
         raise typer.Exit(2) from None
-    for k in ("td_reached", "final_md_m", "average_rop_m_per_h"):
-        console.print(f"{k}: {summary.get(k)}")
-    for tg in summary.get("targets", []):
-        console.print(f"miss distance {tg['name']}: {tg['miss_distance_m']:.2f} m")
+    if not summary:
+        console.print("[yellow]the server gave no summary: its run did not finish")
+        raise typer.Exit(1)
+    # the server's run summary (its store's run), shown as `drillsim run` shows its own; its
+    # wall time and real-time factor are the server's
+    _show(_summary_table(summary.get("run_id"), summary.get("scenario", url), summary, unit_system))
 
 
 @app.command()
