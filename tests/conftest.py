@@ -48,13 +48,36 @@ def rng() -> np.random.Generator:
 def serve_process():
     """Start ``drillsim serve ARGS`` in a process of its own: ``start(args, pattern)`` waits
     (up to 120 s) for a line of its output matching the regular expression ``pattern`` and
-    returns the match; every process started is stopped at the end of the test."""
+    returns the match; ``start.expect(pattern)`` waits likewise for a later line of the last
+    process started. Every process started is stopped at the end of the test."""
+    import queue
     import re
     import subprocess
     import sys
+    import threading
     import time
 
-    procs = []
+    procs = []  # (process, its output's lines as its reader thread puts them, the thread)
+
+    def expect(pattern, what="printed the line expected"):
+        proc, lines, _ = procs[-1]
+        end = time.perf_counter() + 120
+        while (left := end - time.perf_counter()) > 0:
+            try:
+                line = lines.get(timeout=left)
+            except queue.Empty:
+                break
+            if line is None:  # the process closed its output
+                break
+            m = re.search(pattern, line)
+            if m:
+                return m
+        pytest.fail(f"drillsim {' '.join(proc.args[3:])} never {what} ({pattern!r})")
+
+    def read(stream, lines):
+        for line in stream:
+            lines.put(line)
+        lines.put(None)
 
     def start(args, pattern):
         proc = subprocess.Popen(
@@ -63,25 +86,24 @@ def serve_process():
             stderr=subprocess.STDOUT,
             text=True,
         )
-        procs.append(proc)
-        t0 = time.perf_counter()
-        while time.perf_counter() - t0 < 120:
-            line = proc.stdout.readline()
-            if not line and proc.poll() is not None:
-                break
-            m = re.search(pattern, line)
-            if m:
-                return m
-        pytest.fail(f"drillsim serve {' '.join(map(str, args))} did not start")
+        lines = queue.Queue()
+        # the output read as it comes, so that a wait has its timeout and a server that
+        # prints much never blocks on a full pipe
+        reader = threading.Thread(target=read, args=(proc.stdout, lines), daemon=True)
+        reader.start()
+        procs.append((proc, lines, reader))
+        return expect(pattern, "started")
 
+    start.expect = expect
     yield start
-    for proc in procs:
+    for proc, _, reader in procs:
         proc.terminate()
         try:
             proc.wait(30)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait(30)
+        reader.join(30)  # the output's end, now the process is gone
         proc.stdout.close()
 
 

@@ -1587,10 +1587,26 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
                 console.print(f"driller:  http://{shown}:{p}/?token={write_token}")
                 await web.serve(sockets=[sock])
             else:
+                told = False
                 while True:
                     await asyncio.sleep(0.5)
-                    if clock == "wall" and rig.runner.summary is not None:
+                    summary = rig.runner.summary
+                    if summary is None:
+                        continue
+                    if clock == "wall":
                         break
+                    if not told:
+                        # lock-step: the clients read the summary after the last step, so
+                        # the server stays up; it says so rather than sit silent
+                        told = True
+                        ended = "at TD" if summary.get("td_reached") else "short of TD"
+                        md = summary.get("final_md_m")
+                        where = "" if md is None else f", {md:,.1f} m MD"
+                        console.print(
+                            f"run {summary.get('run_id')} ended {ended}{where}: its readings "
+                            "and summary stay served until Ctrl-C",
+                            soft_wrap=True,  # one line for a log or a script reading it
+                        )
         finally:
             await rig.stop()
             if web is not None:

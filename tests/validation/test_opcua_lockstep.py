@@ -41,3 +41,7 @@ def test_short_to_td_through_opcua_equals_in_process(tmp_path, serve_process):
     assert summary["final_md_m"] == ref["final_md_m"]
     assert summary["simulated_time_s"] == ref["simulated_time_s"]
     assert summary["targets"] == ref["targets"]
+    # the lock-step server stays up for its clients after TD, and says so
+    said = serve_process.expect(r"run (\d+) ended at TD, ([\d,.]+) m MD: .* until Ctrl-C")
+    # printed with one decimal: half of its last digit
+    assert float(said.group(2).replace(",", "")) == pytest.approx(ref["final_md_m"], abs=0.05)
