@@ -1578,7 +1578,10 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
             rig.session.start()
         await rig.start()
         console.print(f"run {rig.runner.writer.run_id} of '{rig.runner.scenario.name}' in {store}")
-        console.print(f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}")
+        console.print(
+            f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}",
+            soft_wrap=True,  # the password whole on its line, whatever the terminal's width
+        )
         try:
             if web is not None:
                 shown = f"[{host}]" if ":" in host else host

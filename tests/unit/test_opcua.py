@@ -226,7 +226,7 @@ def test_beside_the_display_in_another_process(tmp_path, serve_process):
     import urllib.request
 
     url = f"opc.tcp://127.0.0.1:{_port()}"
-    web = serve_process(
+    said = serve_process(
         [
             "short",
             "--opcua",
@@ -244,8 +244,11 @@ def test_beside_the_display_in_another_process(tmp_path, serve_process):
             "--store",
             tmp_path,
         ],
-        r"viewers:\s+(http://\S+)",
-    ).group(1)
+        r"OPC UA: opc\.tcp://\S+ .*password (\S+)\s*$",
+    )
+    # the password whole on the line that gives it, whatever the width rich takes for a pipe
+    assert said.group(1) == PASSWORD
+    web = serve_process.expect(r"viewers:\s+(http://\S+)").group(1)
 
     async def client():
         c = Client(url)
