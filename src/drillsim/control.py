@@ -132,6 +132,10 @@ async def drive(
     if driller not in ("auto", "roadmap"):
         raise ValueError(f"driller must be 'auto' or 'roadmap'; got {driller!r}")
     client = Client(url)
+    # 10 min without a request ends the session: what asyncua's and most servers grant at
+    # most (asyncua asks an hour, and warns when it is given less); a lock-step client
+    # makes a request every step
+    client.session_timeout = 600_000  # [ms]
     if password is not None:
         client.set_user(user)
         client.set_password(password)

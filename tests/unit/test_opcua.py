@@ -174,8 +174,9 @@ def test_bad_writes_are_refused_with_a_reason_and_logged(tmp_path):
     )
 
 
-def test_lock_step_through_the_interface_equals_the_run_in_process(tmp_path):
+def test_lock_step_through_the_interface_equals_the_run_in_process(tmp_path, caplog):
     steps = 400
+    caplog.set_level("WARNING", logger="asyncua")
 
     async def body(rig, url):
         await drive(url, "auto", password=PASSWORD, max_steps=steps)
@@ -192,6 +193,8 @@ def test_lock_step_through_the_interface_equals_the_run_in_process(tmp_path):
     assert sim.bit_depth == ref.simulator.bit_depth
     np.testing.assert_array_equal(sim.truth["wob"], ref.simulator.truth["wob"])
     ref.finish()
+    # the client asks the session the server grants: no warning that it got less
+    assert not [r for r in caplog.records if "session timeout" in r.getMessage()]
 
 
 def test_the_wall_clock_steps_by_itself(tmp_path):
