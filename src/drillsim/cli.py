@@ -106,6 +106,13 @@ def _writing(path: Path):
         _exit_with(f"could not write {path}: {exc.strerror or exc}", code=1)
 
 
+def _say(text: str) -> None:
+    """Print a line as it is: no rich markup read in it (a path or a name with ``[b]`` in it
+    kept whole) and no wrapping at the console's width (a path or URL in a log or a pipe,
+    where rich takes 80 columns, stays on one line)."""
+    console.print(text, soft_wrap=True, markup=False)
+
+
 def _show(table: Table) -> None:
     """Print a table with every number and word whole.
 
@@ -417,7 +424,7 @@ def loads(
         with _writing(plot):
             fig.savefig(plot, dpi=110)
         plt.close(fig)
-        console.print(f"wrote {plot}")
+        _say(f"wrote {plot}")
 
 
 @app.command()
@@ -904,7 +911,7 @@ def drill_off_command(
         fig.savefig(output, dpi=110)
     plt.close(fig)
     _show(t)
-    console.print(f"wrote {output}")
+    _say(f"wrote {output}")
 
 
 @app.command()
@@ -931,7 +938,7 @@ def sweep(
             page = sweep_report(folder)
         except SweepError as exc:
             raise typer.BadParameter(str(exc)) from None
-        console.print(f"wrote {page}")
+        _say(f"wrote {page}")
         return
     if out is None:
         raise typer.BadParameter("give the output folder with -o OUT", param_hint="--out")
@@ -1062,13 +1069,13 @@ def calibrate(
         table.add_row(e.name, f"{e.value:.4g}", f"{e.std_error:.3g}", e.unit, e.verdict)
     _show(table)
     for a in cal.assumptions:
-        console.print(f"- {a}", soft_wrap=True, markup=False)
+        _say(f"- {a}")
     page = output / "calibration.html"
     cal.write_html(page)
     scen = output / f"{sc.name}-calibrated.yaml"
     scen.write_text(yaml.safe_dump(cal.calibrated_scenario(), sort_keys=False))
     cal.table().to_csv(output / "estimates.csv", index=False)
-    console.print(f"page {page}, scenario {scen}", soft_wrap=True, markup=False)
+    _say(f"page {page}, scenario {scen}")
 
 
 @app.command()
@@ -1108,7 +1115,7 @@ def replay(
     _show(table)
     res.table.to_csv(output / "replay.csv", index=False)
     res.write_html(output / "replay.html", title=f"Replay of {log_path.name} on {sc.name}")
-    console.print(f"results in {output}", soft_wrap=True, markup=False)
+    _say(f"results in {output}")
 
 
 @app.command(context_settings={"ignore_unknown_options": True})
@@ -1215,7 +1222,7 @@ def scenario_from_witsml_command(
     else:
         with _writing(output):
             output.write_text(header + text)
-        console.print(f"wrote {output}")
+        _say(f"wrote {output}")
     console.print("taken from the defaults or adjusted:")
     for n in notes:
         console.print(f"  {n}", highlight=False)
@@ -1262,7 +1269,7 @@ def scenario_validate(source: str = typer.Argument(..., help="A scenario file or
     """Check a scenario; list every error with its path, allowed range and unit."""
     sc = _load_or_exit(source)
     _well_or_exit(sc)  # and that its well can be planned and drilled
-    console.print(f"{source}: valid scenario '{sc.name}' (schema version {sc.version})")
+    _say(f"{source}: valid scenario '{sc.name}' (schema version {sc.version})")
 
 
 _STORE = typer.Option(Path("drillsim-runs"), "--store", help="Folder of the run store.")
@@ -1484,7 +1491,7 @@ def run(
                 f"[yellow]TD not reached -- {kind} at {t_end / 3600:.1f} h: {escape(message)}"
             )
     if exports:
-        console.print(f"log, survey and report in {summ['outputs']}")
+        _say(f"log, survey and report in {summ['outputs']}")
     if summary_json is not None:
         with _writing(summary_json):  # the run is in the store whatever happens here
             summary_json.write_text(json.dumps(summ, indent=2))
@@ -1577,17 +1584,15 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
         if web is not None:
             rig.session.start()
         await rig.start()
-        console.print(f"run {rig.runner.writer.run_id} of '{rig.runner.scenario.name}' in {store}")
-        console.print(
-            f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}",
-            soft_wrap=True,  # the password whole on its line, whatever the terminal's width
-        )
+        _say(f"run {rig.runner.writer.run_id} of '{rig.runner.scenario.name}' in {store}")
+        # the password whole on its line, whatever the terminal's width, and as it is
+        _say(f"OPC UA: {url} ({clock} clock); writes: user {user!r}, password {password}")
         try:
             if web is not None:
                 shown = f"[{host}]" if ":" in host else host
                 p = sock.getsockname()[1]
-                console.print(f"viewers:  http://{shown}:{p}/")
-                console.print(f"driller:  http://{shown}:{p}/?token={write_token}")
+                _say(f"viewers:  http://{shown}:{p}/")
+                _say(f"driller:  http://{shown}:{p}/?token={write_token}")
                 await web.serve(sockets=[sock])
             else:
                 told = False
@@ -1605,10 +1610,9 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
                         ended = "at TD" if summary.get("td_reached") else "short of TD"
                         md = summary.get("final_md_m")
                         where = "" if md is None else f", {md:,.1f} m MD"
-                        console.print(
+                        _say(
                             f"run {summary.get('run_id')} ended {ended}{where}: its readings "
-                            "and summary stay served until Ctrl-C",
-                            soft_wrap=True,  # one line for a log or a script reading it
+                            "and summary stay served until Ctrl-C"
                         )
         finally:
             await rig.stop()
@@ -1832,8 +1836,8 @@ def serve(
     if not display:
         session.start()
         session.wait_started()
-        console.print(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
-        console.print(f"WITS0: tcp://{stream.host}:{stream.port}")
+        _say(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
+        _say(f"WITS0: tcp://{stream.host}:{stream.port}")
         try:
             session.join()
         except KeyboardInterrupt:
@@ -1864,16 +1868,16 @@ def serve(
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{shown}:{port}/"
     if replay is not None:
-        console.print(f"replaying run {replay} of {store} (read-only): {url}")
+        _say(f"replaying run {replay} of {store} (read-only): {url}")
     else:
         session.start()
         session.wait_started()
-        console.print(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
-        console.print(f"viewers:  {url}")
-        console.print(f"driller:  {url}?token={write_token}")
-        console.print(f"write token: {write_token}")
+        _say(f"run {session.run_id} of '{session.runner.scenario.name}' in {store}")
+        _say(f"viewers:  {url}")
+        _say(f"driller:  {url}?token={write_token}")
+        _say(f"write token: {write_token}")
         if stream is not None:
-            console.print(f"WITS0:    tcp://{stream.host}:{stream.port}")
+            _say(f"WITS0:    tcp://{stream.host}:{stream.port}")
     try:
         server.run(sockets=[sock])
     finally:
@@ -2036,7 +2040,7 @@ def export(
                 files = export_witsml(rs, run_id, out)
         finally:
             rs.close()
-        console.print(f"wrote {len(files)} WITSML 1.4.1.1 documents in {out}")
+        _say(f"wrote {len(files)} WITSML 1.4.1.1 documents in {out}")
         return
     try:
         with _writing(out):
@@ -2053,7 +2057,7 @@ def export(
                 export_log(rs, run_id, fmt, out, unit_set, names)
     finally:
         rs.close()
-    console.print(f"wrote {out}")
+    _say(f"wrote {out}")
 
 
 @app.command()
@@ -2084,7 +2088,7 @@ def report(
         )
     finally:
         rs.close()
-    console.print(f"wrote {out}")
+    _say(f"wrote {out}")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -123,3 +123,14 @@ def test_control_refuses_unknown_units_and_says_when_there_is_no_summary(monkeyp
     res = runner.invoke(app, args)
     assert res.exit_code == 1
     assert "no summary" in res.output
+
+
+def test_paths_are_printed_as_they_are(store, tmp_path):
+    # rich read "[b]" in a path as bold markup and dropped it, and wrapped a long path at the
+    # 80 columns it takes for a pipe: the line printed named a file that was not written
+    out = tmp_path / "run [b]" / ("a-long-folder-name-" * 5) / "log.csv"
+    out.parent.mkdir(parents=True)
+    res = runner.invoke(app, ["export", "1", "--store", str(store), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert out.is_file()
+    assert f"wrote {out}" in res.output.splitlines()
