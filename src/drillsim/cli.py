@@ -367,7 +367,7 @@ def loads(
             flags.append("HELICAL")
         t.add_row(
             _fmt(r["md_top [m]"], "length", sysu),
-            str(r["component"]),
+            escape(str(r["component"])),  # a name of the scenario's, not markup
             _fmt(r["tension [N]"], "force", sysu),
             limit(r["tensile_limit [N]"], "force"),
             _fmt(r["torque [N.m]"], "torque", sysu, 2),
@@ -875,7 +875,7 @@ def drill_off_command(
                 )
         wob_max = road.wob_max or 2.0 * road.wob
         wobs = np.linspace(0.1 * wob_max, wob_max, steps)
-        row = [name, _fmt(md, "length", sysu)]
+        row = [escape(name), _fmt(md, "length", sysu)]  # the formation's name, not markup
         for q in qs:
             try:
                 d = drill_off(sc, md, rpm, wobs, q, well=w)

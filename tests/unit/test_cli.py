@@ -261,6 +261,22 @@ def test_string_loads_against_their_limits(tmp_path):
     assert light.exit_code == 0 and "negative" not in light.output
 
 
+def test_names_from_the_scenario_are_shown_as_written(tmp_path):
+    # a component called "HWDP [heavy]" lost its "[heavy]" to rich's markup in the loads table
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    comps = data["drill_string"]["components"]
+    comps[-1]["name"] = "pipe [b]"
+    path = tmp_path / "named.yaml"
+    path.write_text(yaml.safe_dump(data))
+    res = runner.invoke(app, ["loads", str(path)])
+    assert res.exit_code == 0, res.output
+    assert "pipe [b]" in res.output
+
+
 def test_hydraulics_refuses_a_flow_that_cannot_carry_the_cuttings():
     # once a traceback ("concentration must be in [0, 0.6]"); now the option's error
     res = runner.invoke(app, ["hydraulics", "--flow", "0.5 L/min"])
