@@ -128,3 +128,42 @@ def test_the_driller_changes_a_wob_limit_in_the_browser(server):
         rs.close()
     assert any(m.startswith("limit wob_max [N]: none -> 45000 at ") for m in ops), ops
     assert len(ops) == 1  # the refused one left nothing
+
+
+def test_names_from_a_scenario_file_are_shown_not_run(tmp_path, serve_process):
+    # a shared scenario file's names went into the page as markup: a formation called
+    # "<img onerror=...>" ran its script in every viewer's browser, the driller's token
+    # (in the page's address) within its reach
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    evil = '<img id="injected" src="x" onerror="document.title=\'run\'">'
+    for f in data["formations"]:
+        f["name"] = f"{evil}{f['name']}"
+    data["well"]["targets"][0]["name"] = f"{evil}T1"
+    path = tmp_path / "names.yaml"
+    path.write_text(yaml.safe_dump(data))
+    url = serve_process(
+        [path, "--port", 0, "--realtime", 150, "--store", tmp_path / "store", "--token", TOKEN],
+        r"viewers:\s+(http://\S+)",
+    ).group(1)
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
+        page = browser.new_page(viewport={"width": 1400, "height": 950})
+        page.goto(url)
+        page.wait_for_selector('.num[data-channel="hole_depth"]', timeout=30_000)
+        for screen, box, name in (
+            ("optimisation", "#optinfo", "Shale"),
+            ("directional", "#dirinfo", "T1"),
+        ):
+            page.click(f'button.tab[data-screen="{screen}"]')
+            shown = json.dumps(evil + name)  # the name as text, whole
+            page.wait_for_function(
+                f"() => document.querySelector('{box}').textContent.includes({shown})",
+                timeout=60_000,
+            )
+        assert page.evaluate("() => document.querySelector('#injected')") is None
+        assert page.title() != "run"
+        browser.close()

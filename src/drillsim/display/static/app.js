@@ -285,7 +285,7 @@ function drawTrailOnly(cv, o) {
 function drawBest(o) {
   if (!o) return;
   $("optinfo").innerHTML = [
-    ["formation", o.formation ?? "—"],
+    ["formation", o.formation == null ? "—" : escapeHtml(o.formation)],
     ["objective", o.objective === null || o.objective === undefined ? "—" : `${o.objective.toFixed(3)} (${o.objective_kind ?? ""})`],
     ["WOB setpoint", `${fmt(conv("wob", o.point && o.point[0]), 1)} ${unit("wob")}`],
     ["RPM setpoint", `${fmt(o.point && o.point[1], 0)} rev/min`],
@@ -293,7 +293,7 @@ function drawBest(o) {
   ].map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("");
   const best = o.best || {};
   $("best").innerHTML = `<tr><th>formation</th><th>WOB (${unit("wob")})</th><th>RPM</th><th>objective</th></tr>` +
-    Object.entries(best).map(([k, v]) => `<tr><td>${k}</td><td>${fmt(conv("wob", v.wob), 1)}</td><td>${fmt(v.rpm, 0)}</td><td>${v.objective == null ? "—" : v.objective.toFixed(3)}</td></tr>`).join("");
+    Object.entries(best).map(([k, v]) => `<tr><td>${escapeHtml(k)}</td><td>${fmt(conv("wob", v.wob), 1)}</td><td>${fmt(v.rpm, 0)}</td><td>${v.objective == null ? "—" : v.objective.toFixed(3)}</td></tr>`).join("");
 }
 async function refreshMap() {
   if (S.meta.mode !== "live" || !$("optimisation").classList.contains("active")) return;
@@ -342,7 +342,7 @@ function drawDirectional(f) {
     ["inclination", `${fmt(d.inc, 2)}°`], ["azimuth", `${fmt(d.azi, 2)}°`],
     ["to plan", `${fmt(L(tp.distance), 2)} ${unit("hole_depth")}`],
     ["direction to plan", `${fmt(tp.direction, 0)}° (toolface)`],
-    ["next target", nt ? nt.name : "—"],
+    ["next target", nt ? escapeHtml(nt.name) : "—"],
     ["distance to it", nt ? `${fmt(L(nt.distance), 1)} ${unit("hole_depth")}` : "—"],
     ["DLS needed", nt ? `${fmt(nt.dls_needed, 2)}°/30 m` : "—"],
     ["steering ratio", fmt(d.steering_ratio, 2)],
@@ -379,10 +379,12 @@ function drawEvents() {
   const evs = S.events.filter((e) => !only || e.severity >= 1).slice(-500).reverse();
   const writable = S.meta.writable && !!S.token;
   $("events").innerHTML = `<tr><th>#</th><th>severity</th><th>time (h)</th><th>MD (${unit("hole_depth")})</th><th>kind</th><th style="text-align:left">what</th><th></th></tr>` +
-    evs.map((e) => `<tr class="sev${e.severity} ${e.acked ? "acked" : ""}"><td>${e.id}</td><td>${["info", "notice", "warning", "alarm"][e.severity]}</td><td>${(e.t / 3600).toFixed(2)}</td><td>${fmt(conv("hole_depth", e.md), 1)}</td><td>${e.kind}</td><td style="text-align:left">${escapeHtml(e.message)}</td><td>${e.severity >= 1 && !e.acked && writable ? `<button data-ack="${e.id}">ack</button>` : (e.acked ? "acked" : "")}</td></tr>`).join("");
+    evs.map((e) => `<tr class="sev${e.severity} ${e.acked ? "acked" : ""}"><td>${e.id}</td><td>${["info", "notice", "warning", "alarm"][e.severity]}</td><td>${(e.t / 3600).toFixed(2)}</td><td>${fmt(conv("hole_depth", e.md), 1)}</td><td>${escapeHtml(e.kind)}</td><td style="text-align:left">${escapeHtml(e.message)}</td><td>${e.severity >= 1 && !e.acked && writable ? `<button data-ack="${e.id}">ack</button>` : (e.acked ? "acked" : "")}</td></tr>`).join("");
   document.querySelectorAll("[data-ack]").forEach((b) => { b.onclick = () => write(`/api/events/${b.dataset.ack}/ack`, {}, () => { const e = S.events[+b.dataset.ack]; if (e) e.acked = true; drawEvents(); }); });
 }
-function escapeHtml(s) { return String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c])); }
+// every text of the scenario's or the run's (names, event messages) goes into markup through
+// this: a formation called "<img onerror=...>" in a shared scenario file is shown, not run
+function escapeHtml(s) { return String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c])); }
 
 // -- writes --------------------------------------------------------------------------------
 async function write(path, body, then) {
