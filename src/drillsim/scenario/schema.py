@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import unicodedata
 from typing import Annotated, Literal
 
 from pydantic import (
@@ -95,8 +96,25 @@ class TieInSpec(_Model):
     azi: Angle = Field(0.0, ge=0.0, lt=360.0)
 
 
+def _one_line(name: str) -> str:
+    bad = sorted({c for c in name if unicodedata.category(c) == "Cc"})
+    if bad:
+        # a name is a line of the LAS header, a WITSML element, a table's cell: a newline in
+        # it made the LAS export a header line of its own ("WELL:2"), which readers reject
+        raise ValueError(
+            f"a name is one line of text, without control characters "
+            f"({', '.join(repr(c) for c in bad)})"
+        )
+    return name
+
+
+#: A name of the scenario's (the scenario, a target, a hole section, a formation, a
+#: component): one line of text.
+Name = Annotated[str, AfterValidator(_one_line)]
+
+
 class TargetSpec(_Model):
-    name: str
+    name: Name
     tvd: Length = Field(gt=0.0, le=MAX_DEPTH)
     north: Length = Field(ge=-MAX_REACH, le=MAX_REACH)
     east: Length = Field(ge=-MAX_REACH, le=MAX_REACH)
@@ -114,7 +132,7 @@ class WellSpec(_Model):
 
 
 class HoleSectionSpec(_Model):
-    name: str = ""
+    name: Name = ""
     top: Length = Field(ge=0.0, le=MAX_DEPTH)
     bottom: Length = Field(gt=0.0, le=MAX_DEPTH)
     diameter: Diameter = Field(gt=0.0, le=2.0)
@@ -153,7 +171,7 @@ MIN_UCS, MAX_UCS = 0.1e6, 400e6
 
 
 class FormationSpec(_Model):
-    name: str
+    name: Name
     top_tvd: Length = Field(ge=0.0, le=MAX_DEPTH)
     rock: str = "sandstone"
     ucs: Stress = Field(ge=MIN_UCS, le=MAX_UCS)
@@ -237,7 +255,7 @@ def _weight_in_air(c) -> float:
 
 class ComponentSpec(_Model):
     kind: Literal["bit", "bha", "motor", "rss", "mwd", "collar", "hwdp", "drill_pipe"]
-    name: str = ""
+    name: Name = ""
     od: Diameter = Field(gt=0.0, le=1.0)
     id: Diameter = Field(ge=0.0, le=1.0)
     length: Length = Field(gt=0.0, le=MAX_DEPTH)
@@ -686,7 +704,7 @@ class Scenario(_Model):
     """A complete, validated scenario (SI inside)."""
 
     version: Literal[1] = SCHEMA_VERSION
-    name: str
+    name: Name
     description: str = ""
     well: WellSpec
     hole: list[HoleSectionSpec] = Field(min_length=1)

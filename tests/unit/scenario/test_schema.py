@@ -306,6 +306,31 @@ def test_a_bare_nozzle_size_is_refused_with_the_unit_to_write():
     assert load_scenario(data).bit.nozzles == pytest.approx([0.0254, 0.012])
 
 
+def test_a_name_is_one_line_of_text():
+    # a scenario called "evil\nWELL. x : y" wrote a second WELL line into its LAS export's
+    # header, which lasio then read as two wells
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "evil\nWELL. x : y"
+    data["formations"][0]["name"] = "Sh\tale"
+    data["well"]["targets"][0]["name"] = "T\x001"
+    data["drill_string"]["components"][-1]["name"] = "pipe\r"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(data)
+    paths = dict(info.value.errors)
+    for path, char in (
+        ("name", "'\\n'"),
+        ("formations[0].name", "'\\t'"),
+        ("well.targets[0].name", "'\\x00'"),
+        ("drill_string.components[-1].name", "'\\r'"),
+    ):
+        key = path.replace("[-1]", f"[{len(data['drill_string']['components']) - 1}]")
+        assert "one line of text" in paths[key] and char in paths[key], (key, paths)
+    # names in any script, with spaces and punctuation, stay as they are
+    data = yaml.safe_load(scenario_yaml("short"))
+    data["name"] = "Ærfugl 6507/3-A-4 (sidetrack) [v2]"
+    assert load_scenario(data).name == "Ærfugl 6507/3-A-4 (sidetrack) [v2]"
+
+
 def test_formations_with_the_same_top_are_refused_by_name():
     # the upper one would have no thickness and never be drilled
     data = yaml.safe_load(scenario_yaml("short"))
