@@ -1502,7 +1502,8 @@ _LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 def _serve_opcua(scenario, store, url, clock, user, password, options):
     """`drillsim serve --opcua`: the run behind an OPC UA server (and the display beside it,
-    on the wall clock), until TD or Ctrl-C."""
+    on the wall clock). On the wall clock it stops at the run's end or Ctrl-C; in lock-step
+    it serves the ended run's readings and summary to its clients until Ctrl-C."""
     import asyncio
     import secrets
     from urllib.parse import urlparse
