@@ -1,8 +1,9 @@
 """The rig display in a real browser: headless Chromium (Debian's ``chromium``) driven by
 Playwright loads the page of a `drillsim serve` process, sees the depth grow, switches units,
 changes a WOB limit on the ADR screen, and finds the change in the store and in the
-autodriller's setpoint. With ``DRILLSIM_SCREENSHOTS=DIR`` it leaves a screenshot of each
-screen there (``docs/images`` holds the ones in the README)."""
+autodriller's setpoint; the scenario's names, written with markup in them, are shown as
+text. With ``DRILLSIM_SCREENSHOTS=DIR`` it leaves a screenshot of each screen there
+(``docs/images`` holds the ones in the README), of the well with its own names."""
 
 import json
 import os
@@ -38,10 +39,29 @@ ARGS = [
 ]
 
 
+#: Markup in the names of a shared scenario file. They went into the page as markup: a
+#: formation called "<img onerror=...>" ran its script in every viewer's browser, the
+#: driller's token (in the page's address) within its reach.
+EVIL = '<img id="injected" src="x" onerror="document.title=\'run\'">'
+
+
 @pytest.fixture
 def server(tmp_path, serve_process):
+    """The short well, its formations and target named with markup in front (their own
+    names for the screenshots), served."""
+    import yaml
+
+    from drillsim.scenario import scenario_yaml
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    mark = "" if os.environ.get("DRILLSIM_SCREENSHOTS") else EVIL
+    for f in data["formations"]:
+        f["name"] = f"{mark}{f['name']}"
+    data["well"]["targets"][0]["name"] = f"{mark}T1"
+    path = tmp_path / "short-named.yaml"
+    path.write_text(yaml.safe_dump(data))
     m = serve_process(
-        ["short", "--port", 0, "--realtime", 150, "--store", tmp_path, "--token", TOKEN],
+        [path, "--port", 0, "--realtime", 150, "--store", tmp_path, "--token", TOKEN],
         r"viewers:\s+(http://\S+)",
     )
     return m.group(1), tmp_path
@@ -108,6 +128,23 @@ def test_the_driller_changes_a_wob_limit_in_the_browser(server):
         page.click("#limitsform button[type=submit]")
         page.wait_for_selector(".message.refused", timeout=30_000)
         assert "limits.wob_max" in page.locator("#message").inner_text()
+        # the scenario's names are shown as text, not run as markup
+        for screen, box, name in (
+            ()
+            if shots
+            else (
+                ("optimisation", "#optinfo", "Shale"),
+                ("directional", "#dirinfo", "T1"),
+            )
+        ):
+            page.click(f'button.tab[data-screen="{screen}"]')
+            shown = json.dumps(EVIL + name)  # the name as text, whole
+            page.wait_for_function(
+                f"() => document.querySelector('{box}').textContent.includes({shown})",
+                timeout=60_000,
+            )
+        assert page.evaluate("() => document.querySelector('#injected')") is None
+        assert page.title() != "run"
         browser.close()
     # the autodriller's setpoint obeys it (it ramps down at the WOB rate) ...
     t0 = time.perf_counter()
@@ -128,42 +165,3 @@ def test_the_driller_changes_a_wob_limit_in_the_browser(server):
         rs.close()
     assert any(m.startswith("limit wob_max [N]: none -> 45000 at ") for m in ops), ops
     assert len(ops) == 1  # the refused one left nothing
-
-
-def test_names_from_a_scenario_file_are_shown_not_run(tmp_path, serve_process):
-    # a shared scenario file's names went into the page as markup: a formation called
-    # "<img onerror=...>" ran its script in every viewer's browser, the driller's token
-    # (in the page's address) within its reach
-    import yaml
-
-    from drillsim.scenario import scenario_yaml
-
-    data = yaml.safe_load(scenario_yaml("short"))
-    evil = '<img id="injected" src="x" onerror="document.title=\'run\'">'
-    for f in data["formations"]:
-        f["name"] = f"{evil}{f['name']}"
-    data["well"]["targets"][0]["name"] = f"{evil}T1"
-    path = tmp_path / "names.yaml"
-    path.write_text(yaml.safe_dump(data))
-    url = serve_process(
-        [path, "--port", 0, "--realtime", 150, "--store", tmp_path / "store", "--token", TOKEN],
-        r"viewers:\s+(http://\S+)",
-    ).group(1)
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        page = browser.new_page(viewport={"width": 1400, "height": 950})
-        page.goto(url)
-        page.wait_for_selector('.num[data-channel="hole_depth"]', timeout=30_000)
-        for screen, box, name in (
-            ("optimisation", "#optinfo", "Shale"),
-            ("directional", "#dirinfo", "T1"),
-        ):
-            page.click(f'button.tab[data-screen="{screen}"]')
-            shown = json.dumps(evil + name)  # the name as text, whole
-            page.wait_for_function(
-                f"() => document.querySelector('{box}').textContent.includes({shown})",
-                timeout=60_000,
-            )
-        assert page.evaluate("() => document.querySelector('#injected')") is None
-        assert page.title() != "run"
-        browser.close()
