@@ -181,3 +181,16 @@ def load_json(text: str):
     """``json.loads(text)``, except that an object holding a name twice is refused
     (:class:`DuplicateKeyError`, a ValueError naming it)."""
     return json.loads(text, object_pairs_hook=_unique_pairs)
+
+
+def plot_text(text: str) -> str:
+    r"""``text`` as matplotlib draws it literally: its dollar signs escaped.
+
+    matplotlib reads a text with a pair of ``$`` as mathtext: a formation named
+    ``Sand $50$`` was drawn with an italic 50, and one named ``Hod $\frac$`` stopped the
+    end-of-well report with a parse error. Names of the scenario's go through this.
+
+    >>> plot_text("Sand $50$")
+    'Sand \\$50\\$'
+    """
+    return text.replace("$", r"\$")

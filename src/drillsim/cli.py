@@ -14,6 +14,7 @@ from rich.table import Table
 from rich.text import Text
 
 from drillsim import units
+from drillsim._text import plot_text
 from drillsim.units import STANDARD_GRAVITY as G
 
 # the help texts are read as Markdown, not rich markup: a unit in brackets ("[rev/min]") is shown,
@@ -812,7 +813,7 @@ def sss_map_command(
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     m.plot(ax)
     ax.set_title(
-        f"{w.name} at {w.plan.total_depth:,.0f} m: stick-slip severity\n"
+        f"{plot_text(w.name)} at {w.plan.total_depth:,.0f} m: stick-slip severity\n"
         f"(safe window SSS < {threshold:g}: below and right of the black line)",
         fontsize=10,
     )
@@ -893,7 +894,8 @@ def drill_off_command(
                 )
         t.add_row(*row)
         axes[0][j].set_title(
-            f"{name}, {_fmt(md, 'length', sysu, 0)} {_u('length', sysu)} MD", fontsize=10
+            f"{plot_text(name)}, {_fmt(md, 'length', sysu, 0)} {_u('length', sysu)} MD",
+            fontsize=10,
         )
         axes[0][j].set_ylabel(f"ROP ({_u('rop', sysu)})")
         axes[1][j].set_ylabel(f"MSE ({_u('stress', sysu)})")

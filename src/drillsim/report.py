@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drillsim._text import plot_text
 from drillsim.interface import RigState
 
 __all__ = ["summary_rows", "write_report"]
@@ -237,7 +238,14 @@ def write_report(store, run_id: int, path) -> Path:
         for name, md_top in tops_md.items():
             line(md_top, color="0.6", lw=0.6, ls="--")
             if vertical:
-                ax.text(ax.get_xlim()[1], md_top, f" {name}", fontsize=6, va="bottom", ha="right")
+                ax.text(
+                    ax.get_xlim()[1],
+                    md_top,
+                    f" {plot_text(name)}",
+                    fontsize=6,
+                    va="bottom",
+                    ha="right",
+                )
         line(shoe, color="k", lw=0.9)
 
     hd = log["hole_depth [m]"].to_numpy()

@@ -47,3 +47,31 @@ def test_the_summary_rows_keep_the_order_asked_and_skip_what_is_missing():
 def test_an_unknown_unit_system_is_named():
     with pytest.raises(ValueError, match=r"system must be one of .*'imperial'"):
         summary_rows(SUMMARY, "imperial")
+
+
+def test_names_with_dollar_signs_are_drawn_as_written(tmp_path):
+    # matplotlib read a pair of "$" in a formation's name as mathtext: "Sand $50$" came out
+    # with an italic 50, and "Hod $\frac$" stopped the report with a parse error
+    import yaml
+
+    from drillsim.report import write_report
+    from drillsim.runner import make_runner
+    from drillsim.scenario import load_scenario, scenario_yaml
+    from drillsim.store import RunStore
+
+    data = yaml.safe_load(scenario_yaml("short"))
+    # the second formation's top is the one drawn (the first starts at the surface)
+    data["formations"][0]["name"] = "Sand $50$"
+    data["formations"][1]["name"] = r"Hod $\frac$ chalk"
+    r = make_runner(load_scenario(data), tmp_path)
+    r.start()
+    for _ in range(60):
+        r.step()
+    run_id = r.finish()["run_id"]
+    rs = RunStore(tmp_path, create=False)
+    try:
+        write_report(rs, run_id, tmp_path / "report.html")
+    finally:
+        rs.close()
+    page = (tmp_path / "report.html").read_text()
+    assert "data:image/png" in page  # its plots drawn, the formation tops' names on them
