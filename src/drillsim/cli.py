@@ -1502,6 +1502,25 @@ def run(
 _LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
+def _certificate_pair(cert, key, cert_option, key_option, *, client):
+    """An OPC UA certificate and key given on the command line, made (self-signed) where
+    neither file is there; the two paths."""
+    if cert is None or key is None:
+        raise typer.BadParameter(
+            f"{cert_option} and {key_option} go together", param_hint=cert_option
+        )
+    from drillsim.control import CLIENT_URI
+    from drillsim.opcua import self_signed_certificate
+
+    try:
+        made = self_signed_certificate(cert, key, CLIENT_URI if client else None, client=client)
+    except (ValueError, OSError) as exc:
+        raise typer.BadParameter(str(exc), param_hint=cert_option) from None
+    if made:
+        _say(f"made a self-signed certificate {cert} (key {key}), valid for a year")
+    return cert, key
+
+
 def _serve_opcua(scenario, store, url, clock, user, password, options):
     """`drillsim serve --opcua`: the run behind an OPC UA server (and the display beside it,
     on the wall clock). On the wall clock it stops at the run's end or Ctrl-C; in lock-step
@@ -1543,6 +1562,9 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
         raise typer.Exit(2) from None
     sc = _load_or_exit(scenario)
     _well_or_exit(sc)
+    cert, key = options.get("certificate"), options.get("private_key")
+    if cert is not None or key is not None:
+        cert, key = _certificate_pair(cert, key, "--opcua-cert", "--opcua-key", client=False)
     password = password or secrets.token_urlsafe(12)
     rig = RigServer.for_scenario(
         sc if scenario != sc.name else scenario,
@@ -1552,6 +1574,8 @@ def _serve_opcua(scenario, store, url, clock, user, password, options):
         password=password,
         clock=clock,
         realtime=realtime,
+        certificate=cert,
+        private_key=key,
     )
     web = None
     if display:
@@ -1648,6 +1672,20 @@ def control(
         "--units",
         help=_SYSTEM_HELP + " The printed progress and summary's; the server's store keeps SI.",
     ),
+    cert: Path = typer.Option(
+        None,
+        "--cert",
+        metavar="FILE.der",
+        help="This client's certificate, with --key, for a server that encrypts "
+        "(serve --opcua-cert). Made, self-signed, if neither file is there.",
+    ),
+    key: Path = typer.Option(None, "--key", metavar="FILE.pem", help="The key of --cert."),
+    server_cert: Path = typer.Option(
+        None,
+        "--server-cert",
+        metavar="FILE.der",
+        help="Accept this server certificate only (default: the one the server offers).",
+    ),
 ) -> None:
     """Drill a served well with a built-in driller as an outside OPC UA client (lock-step)."""
     import asyncio
@@ -1656,6 +1694,14 @@ def control(
         raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
     if unit_system not in units.SYSTEMS:
         raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    if cert is not None or key is not None:
+        cert, key = _certificate_pair(cert, key, "--cert", "--key", client=True)
+    elif server_cert is not None:
+        raise typer.BadParameter("needs --cert and --key", param_hint="--server-cert")
+    if server_cert is not None and not server_cert.is_file():
+        raise typer.BadParameter(f"no such file, {server_cert}", param_hint="--server-cert")
+    from asyncua import ua
+
     from drillsim.control import drive
 
     last = {"md": 0.0}
@@ -1670,10 +1716,28 @@ def control(
 
     try:
         summary = asyncio.run(
-            drive(url, driller, user=user, password=password, steering=steering, progress=progress)
+            drive(
+                url,
+                driller,
+                user=user,
+                password=password,
+                steering=steering,
+                progress=progress,
+                certificate=cert,
+                private_key=key,
+                server_certificate=server_cert,
+            )
         )
-    except (OSError, LookupError, TimeoutError) as exc:
-        console.print(f"[red]{escape(f'{url}: {exc}')}")
+    except (OSError, LookupError, TimeoutError, ua.UaError) as exc:
+        # ua.UaError: the server refused the session (its security policy, the password)
+        said = f"{url}: {exc}"
+        if "No matching endpoints" in str(exc):
+            said += (
+                "; the server encrypts: give --cert and --key (made if neither is there)"
+                if cert is None
+                else "; the server offers no encrypted session: leave out --cert and --key"
+            )
+        console.print(f"[red]{escape(said)}")
         raise typer.Exit(2) from None
     if not summary:
         console.print("[yellow]the server gave no summary: its run did not finish")
@@ -1739,6 +1803,17 @@ def serve(
         envvar="DRILLSIM_OPCUA_PASSWORD",
         help="OPC UA password for writes (default: a new one, printed at start).",
     ),
+    opcua_cert: Path = typer.Option(
+        None,
+        "--opcua-cert",
+        metavar="FILE.der",
+        help="The OPC UA server's certificate, with --opcua-key: messages and the password "
+        "signed and encrypted (Basic256Sha256) instead of in clear. Made, self-signed, if "
+        "neither file is there.",
+    ),
+    opcua_key: Path = typer.Option(
+        None, "--opcua-key", metavar="FILE.pem", help="The private key of --opcua-cert."
+    ),
 ) -> None:
     """The rig display in a web browser: the run drilling live (recorded in the store as
     `drillsim run` records it) or a stored run played back; a WITS0 stream beside it."""
@@ -1778,6 +1853,8 @@ def serve(
                 "host": host,
                 "port": port,
                 "paused": paused,
+                "certificate": opcua_cert,
+                "private_key": opcua_key,
             },
         )
         return

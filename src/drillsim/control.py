@@ -16,7 +16,10 @@ from asyncua import Client, ua
 
 from drillsim.interface import Measurements, RigState
 
-__all__ = ["browse", "drive"]
+__all__ = ["CLIENT_URI", "browse", "drive"]
+
+#: The client's application URI, named in its certificate when the session is encrypted.
+CLIENT_URI = "urn:drillsim:control"
 
 # the Measurements fields by node (folder/name), the order of one read request
 _FIELDS = {
@@ -107,6 +110,9 @@ async def drive(
     steering: str = "auto",
     progress=None,
     max_steps: int | None = None,
+    certificate=None,
+    private_key=None,
+    server_certificate=None,
 ) -> dict:
     """Drill the server's well with a built-in driller through OPC UA; the run's summary.
 
@@ -123,6 +129,13 @@ async def drive(
         ``progress(measurements)`` after each step.
     max_steps : int, optional
         Stop after this many steps (the summary is then ``{}``).
+    certificate, private_key : str or Path, optional
+        The client's application certificate and key, naming :data:`CLIENT_URI`
+        (:func:`drillsim.opcua.self_signed_certificate` makes a pair): given, the session
+        is signed and encrypted (``Basic256Sha256``, ``SignAndEncrypt``), the password with it.
+    server_certificate : str or Path, optional
+        The server's certificate, to accept that one only; the certificate the server
+        offers if None (encrypted, not authenticated).
     """
     import yaml
 
@@ -136,6 +149,19 @@ async def drive(
     # most (asyncua asks an hour, and warns when it is given less); a lock-step client
     # makes a request every step
     client.session_timeout = 600_000  # [ms]
+    if (certificate is None) != (private_key is None):
+        raise ValueError("certificate and private_key go together: give both or neither")
+    if certificate is not None:
+        from asyncua.crypto.security_policies import SecurityPolicyBasic256Sha256
+
+        client.application_uri = CLIENT_URI  # the URI its certificate names
+        await client.set_security(
+            SecurityPolicyBasic256Sha256,
+            str(certificate),
+            str(private_key),
+            server_certificate=None if server_certificate is None else str(server_certificate),
+            mode=ua.MessageSecurityMode.SignAndEncrypt,
+        )
     if password is not None:
         client.set_user(user)
         client.set_password(password)

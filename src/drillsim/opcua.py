@@ -30,7 +30,11 @@ as written (deterministic: the same client and seed give the same well); ``wall`
 steps by itself at ``realtime`` times the wall clock.
 
 Security: anonymous clients browse and read; writing and ``Advance`` need the user and
-password (``UserNameIdentityToken``). A write out of range, NaN or of the wrong type is
+password (``UserNameIdentityToken``). Without a certificate the server offers the
+``None`` security policy only, and a password crosses the wire as it is: fit for loopback.
+With one (``certificate`` and ``private_key``; :func:`self_signed_certificate` makes a pair)
+it offers ``Basic256Sha256`` with ``SignAndEncrypt`` only, and every message, the password
+among them, is signed and encrypted. A write out of range, NaN or of the wrong type is
 refused with a Bad status code (``BadOutOfRange``, ``BadTypeMismatch``); the refusal, with
 its reason, is recorded in the run store as an ``opcua`` event, and the run goes on.
 """
@@ -71,6 +75,7 @@ __all__ = [
     "address_space_shelf",
     "close_address_space",
     "init_server",
+    "self_signed_certificate",
 ]
 
 NAMESPACE = "urn:drillsim:rig"
@@ -326,6 +331,70 @@ class _Rules(PermissionRuleset):
         return True
 
 
+def self_signed_certificate(
+    certificate, private_key, application_uri: str | None = None, *, client: bool = False
+) -> bool:
+    """Make a self-signed OPC UA application certificate and its key, where they are missing.
+
+    asyncua's ``setup_self_signed_certificate``: an RSA 2048 key (PEM, readable by its owner
+    only) and a certificate (DER) for a year, naming this machine's host name and the
+    application's URI, as OPC UA applications check them. A pair that is there and valid for
+    them is kept.
+
+    Parameters
+    ----------
+    certificate, private_key : str or Path
+        The certificate's file (``.der``) and the key's (``.pem``).
+    application_uri : str, optional
+        The application's URI: the server's (asyncua's, ``urn:freeopcua:python:server``) if
+        None; :data:`drillsim.control.CLIENT_URI` for ``drillsim control``.
+    client : bool
+        A client's certificate rather than a server's (its extended key usage).
+
+    Returns
+    -------
+    bool
+        Whether a certificate was made (False: the one there was kept).
+
+    It runs asyncua's coroutine in an event loop of its own: call it outside one.
+
+    Raises
+    ------
+    ValueError
+        Only one of the two files is there: a key without its certificate, or the other way.
+    """
+    import socket
+
+    from asyncua.crypto.cert_gen import setup_self_signed_certificate
+    from cryptography.x509.oid import ExtendedKeyUsageOID
+
+    cert, key = Path(certificate), Path(private_key)
+    if cert.exists() != key.exists():
+        there, missing = (cert, key) if cert.exists() else (key, cert)
+        raise ValueError(
+            f"{there} is there and {missing} is not: give both files of a pair, or two new "
+            "names for a new pair"
+        )
+    before = cert.read_bytes() if cert.exists() else None
+    if not key.exists():
+        # the key written by us, readable by its owner only (asyncua would write it with the
+        # process's umask, for others to read); the certificate is then made for it
+        from asyncua.crypto.cert_gen import dump_private_key_as_pem, generate_private_key
+
+        pem = dump_private_key_as_pem(generate_private_key())
+        fd = os.open(key, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        with os.fdopen(fd, "wb") as f:
+            f.write(pem)
+    uri = Server().get_application_uri() if application_uri is None else application_uri
+    use = ExtendedKeyUsageOID.CLIENT_AUTH if client else ExtendedKeyUsageOID.SERVER_AUTH
+    asyncio.run(
+        setup_self_signed_certificate(
+            key, cert, uri, socket.gethostname(), [use], {"commonName": f"drillsim {uri}"}
+        )
+    )
+    return cert.read_bytes() != before
+
+
 class RigServer:
     """A run served over OPC UA.
 
@@ -346,6 +415,10 @@ class RigServer:
         A rig display's session drilling the same runner in its own thread (``wall`` clock):
         the server then publishes the readings it steps (at most :data:`PUBLISH_EVERY` apart)
         and hands its store writes to that thread.
+    certificate, private_key : str or Path, optional
+        The server's application certificate (DER or PEM) and its private key (PEM), both or
+        neither. Given, the server offers ``Basic256Sha256`` with ``SignAndEncrypt`` only;
+        without, the ``None`` policy only (messages and the password in clear).
     """
 
     def __init__(
@@ -359,7 +432,17 @@ class RigServer:
         realtime=None,
         scenario_text="",
         session=None,
+        certificate=None,
+        private_key=None,
     ):
+        if (certificate is None) != (private_key is None):
+            given = "certificate" if private_key is None else "private_key"
+            raise ValueError(f"{given} was given alone: the server needs both or neither")
+        for name, path in (("certificate", certificate), ("private_key", private_key)):
+            if path is not None and not Path(path).is_file():
+                raise FileNotFoundError(f"{name}: no such file, {path}")
+        self.certificate = certificate
+        self.private_key = private_key
         if clock not in ("external", "wall"):
             raise ValueError(f"clock must be 'external' or 'wall'; got {clock!r}")
         if session is not None and clock != "wall":
@@ -405,7 +488,15 @@ class RigServer:
         await init_server(srv)
         srv.set_endpoint(self.url)
         srv.set_server_name("drillsim rig")
-        srv.set_security_policy([ua.SecurityPolicyType.NoSecurity], permission_ruleset=_Rules())
+        if self.certificate is not None:
+            await srv.load_certificate(str(self.certificate))
+            await srv.load_private_key(str(self.private_key))
+            # encrypted only: a None endpoint beside it would let a client send the
+            # password in clear
+            policies = [ua.SecurityPolicyType.Basic256Sha256_SignAndEncrypt]
+        else:
+            policies = [ua.SecurityPolicyType.NoSecurity]
+        srv.set_security_policy(policies, permission_ruleset=_Rules())
         srv.set_identity_tokens([ua.AnonymousIdentityToken, ua.UserNameIdentityToken])
         idx = await srv.register_namespace(NAMESPACE)
         self._idx = idx

@@ -67,7 +67,7 @@ def _served(summary, depths):
     (the server's run summary), without a server (a whole well through OPC UA takes a
     minute; tests/validation/test_opcua_lockstep.py drives a real one)."""
 
-    async def drive(url, driller, *, user, password, steering, progress):
+    async def drive(url, driller, *, user, password, steering, progress, **security):
         for i, md in enumerate(depths):
             progress(SimpleNamespace(hole_depth=md, time=3600.0 * i))
         return summary
@@ -134,3 +134,41 @@ def test_paths_are_printed_as_they_are(store, tmp_path):
     assert res.exit_code == 0, res.output
     assert out.is_file()
     assert f"wrote {out}" in res.output.splitlines()
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (["--cert", "c.der"], "--cert and --key go together"),
+        (["--server-cert", "s.der"], "needs --cert and --key"),
+    ],
+)
+def test_control_refuses_half_a_certificate(monkeypatch, tmp_path, extra, match):
+    import drillsim.control
+
+    def never(*args, **kwargs):  # refused before any connection
+        raise AssertionError("connected")
+
+    monkeypatch.setattr(drillsim.control, "drive", never)
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["control", "opc.tcp://127.0.0.1:4840", "--password", "x" * 8, *extra])
+    assert res.exit_code == 2
+    assert match in " ".join(res.output.split())
+    assert not list(tmp_path.iterdir())  # and nothing made
+
+
+def test_serve_refuses_half_a_certificate(tmp_path):
+    res = runner.invoke(
+        app,
+        [
+            "serve",
+            "short",
+            "--opcua",
+            "opc.tcp://127.0.0.1:4840",
+            "--no-display",
+            "--opcua-key",
+            str(tmp_path / "k.pem"),
+        ],
+    )
+    assert res.exit_code == 2
+    assert "--opcua-cert and --opcua-key go together" in " ".join(res.output.split())

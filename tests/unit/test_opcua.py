@@ -415,3 +415,93 @@ def test_without_a_usable_shelf_the_server_builds_the_same_space_itself(tmp_path
     with pytest.warns(RuntimeWarning, match="does not read back.*remove the folder"):
         assert _run(names(broken)) == from_shelf
     assert (broken / "aspace.dat").read_bytes() == b"\x00garbage"
+
+
+# -- an encrypting server ------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def certificates(tmp_path_factory):
+    """A server's and a client's self-signed pair, made once (an RSA key each)."""
+    from drillsim.control import CLIENT_URI
+    from drillsim.opcua import self_signed_certificate
+
+    folder = tmp_path_factory.mktemp("certificates")
+    pairs = {
+        "server": (folder / "server.der", folder / "server-key.pem"),
+        "client": (folder / "client.der", folder / "client-key.pem"),
+    }
+    assert self_signed_certificate(*pairs["server"])
+    assert self_signed_certificate(*pairs["client"], CLIENT_URI, client=True)
+    return pairs
+
+
+def test_an_encrypting_server_takes_encrypted_sessions_only(tmp_path, certificates, caplog):
+    from asyncua.crypto.security_policies import SecurityPolicyBasic256Sha256
+
+    caplog.set_level("WARNING", logger="asyncua")
+    cert, key = certificates["server"]
+    client_cert, client_key = certificates["client"]
+    url = f"opc.tcp://127.0.0.1:{_port()}"
+    rig = RigServer.for_scenario(
+        "short", tmp_path, url=url, password=PASSWORD, certificate=cert, private_key=key
+    )
+
+    async def body():
+        await rig.start()
+        try:
+            # what it offers: Basic256Sha256, signed and encrypted, and nothing in clear
+            endpoints = await Client(url).connect_and_get_server_endpoints()
+            assert {(e.SecurityPolicyUri, e.SecurityMode) for e in endpoints} == {
+                (SecurityPolicyBasic256Sha256.URI, ua.MessageSecurityMode.SignAndEncrypt)
+            }
+            # a client without a certificate finds no endpoint it can use
+            with pytest.raises(ua.UaError):
+                plain = Client(url)
+                plain.set_user("driller")
+                plain.set_password(PASSWORD)
+                async with plain:
+                    pass
+            # the built-in driller with its own pair, pinning the server's certificate
+            t0 = rig.runner.simulator.t
+            await drive(
+                url,
+                "auto",
+                password=PASSWORD,
+                max_steps=20,
+                certificate=client_cert,
+                private_key=client_key,
+                server_certificate=cert,
+            )
+            return rig.runner.simulator.t - t0
+        finally:
+            await rig.stop()
+
+    assert _run(body()) == 20.0  # twenty steps of 1 s, each through the encrypted session
+    # the certificates name what OPC UA applications check: no warning about them
+    assert not [r for r in caplog.records if "certificate" in r.getMessage()], caplog.text
+
+
+def test_a_certificate_is_made_once_kept_and_never_half(tmp_path, certificates):
+    from drillsim.opcua import self_signed_certificate
+
+    cert, key = certificates["server"]
+    if os.name == "posix":  # a private key is its owner's to read
+        assert key.stat().st_mode & 0o077 == 0, oct(key.stat().st_mode)
+    before = cert.read_bytes()
+    assert not self_signed_certificate(cert, key)  # valid: kept as it is
+    assert cert.read_bytes() == before
+    lone = tmp_path / "lone.der"
+    lone.write_bytes(before)
+    with pytest.raises(ValueError, match=r"lone-key\.pem is not"):
+        self_signed_certificate(lone, tmp_path / "lone-key.pem")
+    with pytest.raises(ValueError, match="certificate was given alone"):
+        RigServer.for_scenario("short", tmp_path / "a", password=PASSWORD, certificate=cert)
+    with pytest.raises(FileNotFoundError, match="private_key: no such file"):
+        RigServer.for_scenario(
+            "short",
+            tmp_path / "b",
+            password=PASSWORD,
+            certificate=cert,
+            private_key=tmp_path / "none.pem",
+        )
