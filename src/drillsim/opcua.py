@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import hmac
 import json
 import math
 import os
@@ -308,7 +309,11 @@ class _Users:
     def get_user(self, iserver, username=None, password=None, certificate=None):
         if username is None:
             return User(role=UserRole.Anonymous)
-        if username == self.user and password == self.password:
+        # compared in constant time, as the display compares its token: how long a refusal
+        # takes says nothing of how much of the password was right
+        same_user = hmac.compare_digest(str(username).encode(), self.user.encode())
+        same_password = hmac.compare_digest(str(password or "").encode(), self.password.encode())
+        if same_user and same_password:
             return User(role=UserRole.User, name=username)
         return None  # wrong credentials: the session is refused
 

@@ -123,12 +123,13 @@ def test_anonymous_clients_read_but_cannot_write_or_advance(tmp_path):
             with pytest.raises(ua.UaStatusCodeError, match="BadUserAccessDenied"):
                 await sim.call_method(adv, ua.Variant(1, ua.VariantType.UInt32))
         assert rig.runner.controller.setpoints.wob == 0.0
-        bad = Client(url)
-        bad.set_user("driller")
-        bad.set_password("wrong")
-        with pytest.raises(ua.UaError):
-            async with bad:
-                pass
+        for user, password in (("driller", "wrong"), ("other", PASSWORD), ("driller", "")):
+            bad = Client(url)
+            bad.set_user(user)
+            bad.set_password(password)
+            with pytest.raises(ua.UaError):
+                async with bad:
+                    pass
         return True
 
     assert _run(_served(tmp_path, body))
