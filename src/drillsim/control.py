@@ -144,13 +144,13 @@ async def drive(
 
     if driller not in ("auto", "roadmap"):
         raise ValueError(f"driller must be 'auto' or 'roadmap'; got {driller!r}")
+    if (certificate is None) != (private_key is None):
+        raise ValueError("certificate and private_key go together: give both or neither")
     client = Client(url)
     # 10 min without a request ends the session: what asyncua's and most servers grant at
     # most (asyncua asks an hour, and warns when it is given less); a lock-step client
     # makes a request every step
     client.session_timeout = 600_000  # [ms]
-    if (certificate is None) != (private_key is None):
-        raise ValueError("certificate and private_key go together: give both or neither")
     if certificate is not None:
         from asyncua.crypto.security_policies import SecurityPolicyBasic256Sha256
 

@@ -344,7 +344,8 @@ def self_signed_certificate(
     asyncua's ``setup_self_signed_certificate``: an RSA 2048 key (PEM, readable by its owner
     only) and a certificate (DER) for a year, naming this machine's host name and the
     application's URI, as OPC UA applications check them. A pair that is there and valid for
-    them is kept.
+    them is kept; a certificate no longer valid for them (expired, another host name) is made
+    again for its key.
 
     Parameters
     ----------
@@ -361,12 +362,14 @@ def self_signed_certificate(
     bool
         Whether a certificate was made (False: the one there was kept).
 
-    It runs asyncua's coroutine in an event loop of its own: call it outside one.
-
     Raises
     ------
     ValueError
         Only one of the two files is there: a key without its certificate, or the other way.
+
+    Notes
+    -----
+    It runs asyncua's coroutine in an event loop of its own: call it outside one.
     """
     import socket
 
