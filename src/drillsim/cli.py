@@ -145,6 +145,12 @@ def _si_to(value, kind, system):
     return units.from_si(value, kind, units.unit_for(kind, system))
 
 
+def _check_system(unit_system: str) -> None:
+    """Refuse a ``--units`` that is not a unit system of drillsim.units, naming the three."""
+    if unit_system not in units.SYSTEMS:
+        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+
+
 def _u(kind, system):
     return units.unit_label(units.unit_for(kind, system))
 
@@ -199,8 +205,7 @@ def analyse(
     """Engineering analysis of a scenario's well: plan, survey, torque & drag, buckling at TD."""
     from drillsim.mechanics import StringModel
 
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     try:
         wob_n = units.parse_quantity(wob, "force")
         tob_nm = units.parse_quantity(tob, "torque")
@@ -299,8 +304,7 @@ def loads(
 
     if plot is not None:
         _output_file(plot, "--plot")
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     if mode not in MODES:
         raise typer.BadParameter(f"{mode!r}; use {', '.join(MODES)}", param_hint="--mode")
     quantities = {}
@@ -440,8 +444,7 @@ def bit(
     from drillsim.bit import confined_compressive_strength, drillbotics_bit_model
     from drillsim.indicators import mechanical_specific_energy
 
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     w = _well_or_exit(scenario)
     names = [f.name for f in w.formations]
     if formation is None:
@@ -523,8 +526,7 @@ def hydraulics(
     )
     from drillsim.hydraulics.circulation import MAX_FLOW_RATE
 
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     sc_h = _load_or_exit(scenario)
     w = _well_or_exit(sc_h)
     try:
@@ -851,8 +853,7 @@ def drill_off_command(
     from drillsim.analysis import drill_off, formation_intervals, founder_wob
 
     _output_file(output, "--output")
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     sc = _load_or_exit(scenario)
     w = _well_or_exit(sc)
     sysu = unit_system
@@ -980,8 +981,7 @@ def survey(
     """Compute a survey file by minimum curvature and print it."""
     from drillsim.io import read_survey_csv, read_witsml_trajectory
 
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     try:
         sv = (
             read_witsml_trajectory(path)
@@ -1332,8 +1332,7 @@ def run(
 
     if summary_json is not None:  # said before the run, not after hours of it
         _output_file(summary_json, "--summary-json")
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     if resume is not None:
         try:
             rs = RunStore(store, create=False)
@@ -1692,8 +1691,7 @@ def control(
 
     if driller not in ("auto", "roadmap"):
         raise typer.BadParameter(f"{driller!r}; use auto or roadmap", param_hint="--driller")
-    if unit_system not in units.SYSTEMS:
-        raise typer.BadParameter(f"{unit_system!r}; use si, field or metric", param_hint="--units")
+    _check_system(unit_system)
     if cert is not None or key is not None:
         cert, key = _certificate_pair(cert, key, "--cert", "--key", client=True)
     elif server_cert is not None:
