@@ -337,8 +337,6 @@ _CAPITALS = {
     "lb/gal": "ppg",
     "sg": "sg",
     "g/cc": "g/cm**3",
-    "cp": "cP",
-    "cps": "cP",
     "mpa.s": "mPa*s",
     "kw": "kW",
     "hp": "hp",
