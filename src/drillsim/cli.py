@@ -423,7 +423,8 @@ def loads(
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8, loc="lower left")
         fig.suptitle(
-            f"{w.name}: string loads, bit at {_fmt(res.bit_depth, 'length', sysu, 0)} {ln}, {mode}"
+            f"{plot_text(w.name)}: string loads, bit at "
+            f"{_fmt(res.bit_depth, 'length', sysu, 0)} {ln}, {mode}"
         )
         fig.tight_layout()
         with _writing(plot):
@@ -905,7 +906,7 @@ def drill_off_command(
         for ax in axes[:, j]:
             ax.grid(alpha=0.3)
     fig.suptitle(
-        f"Drill-off tests, {w.name}, {rpm:g} rev/min "
+        f"Drill-off tests, {plot_text(w.name)}, {rpm:g} rev/min "
         "(dotted: founder point, MSE 10 % over its floor)",
         fontsize=10,
     )
